@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.20)
+project(stillgrid LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# Reference data (AGARD 445.6 etc.) is read from here by tests; never copied into the repo.
+set(STILLGRID_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH
+    "Directory with the shared reference data")
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
+find_library(CGNS_LIBRARY cgns REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+# One static library per layer; each links only the layers below it (DESIGN.md §6), so an
+# upward include fails to link.
+function(sg_layer name)
+  cmake_parse_arguments(L "" "" "DIRS;DEPS" ${ARGN})
+  set(srcs)
+  foreach(d ${L_DIRS})
+    file(GLOB s CONFIGURE_DEPENDS src/${d}/*.cpp)
+    list(APPEND srcs ${s})
+  endforeach()
+  list(FILTER srcs EXCLUDE REGEX "src/app/main\\.cpp$")
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC src)
+  target_link_libraries(${name} PUBLIC ${L_DEPS})
+endfunction()
+
+sg_layer(sg_core DIRS core par DEPS fmt::fmt OpenMP::OpenMP_CXX)
+target_compile_definitions(sg_core PUBLIC
+  STILLGRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  STILLGRID_REFERENCE_DIR="${STILLGRID_REFERENCE_DIR}")
+sg_layer(sg_mesh DIRS mesh DEPS sg_core)
+sg_layer(sg_gridgen DIRS gridgen DEPS sg_mesh)
+sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})
+target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR})
+sg_layer(sg_solver DIRS flow numerics bc solver DEPS sg_mesh)
+sg_layer(sg_io DIRS io DEPS sg_solver sg_gridgen sg_gridio tomlplusplus::tomlplusplus
+         nlohmann_json::nlohmann_json)
+sg_layer(sg_app DIRS app DEPS sg_io CLI11::CLI11 benchmark::benchmark)
+
+add_executable(stillgrid src/app/main.cpp)
+target_link_libraries(stillgrid PRIVATE sg_app)
+
+enable_testing()
+include(GoogleTest)
+# sg_test(<label> <file> <layers...>): one executable per test file, labelled unit (fast
+# properties), verification (orders, conservation), regression (stored values) or validation (long
+# runs, `make validate` only).
+function(sg_test label file)
+  get_filename_component(stem ${file} NAME_WE)
+  add_executable(${stem} tests/${label}/${file})
+  target_link_libraries(${stem} PRIVATE ${ARGN} GTest::gtest_main)
+  gtest_discover_tests(${stem} PROPERTIES LABELS ${label}
+                       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+include(tests/tests.cmake)

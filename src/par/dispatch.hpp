@@ -1,0 +1,57 @@
+// The one loop dispatcher. Kernels are lambdas f(i, j, k) over an index box; only this file names
+// OpenMP, so an accelerator backend replaces it without touching the physics.
+// Static scheduling over (k, j) lines: each thread writes disjoint data, results do not depend on
+// the thread count.
+#pragma once
+#include <omp.h>
+
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace sg::par {
+
+// Half-open box [lo, hi) of indices.
+struct Box {
+  Index3 lo, hi;
+  constexpr long count() const {
+    return hi.i <= lo.i || hi.j <= lo.j || hi.k <= lo.k
+               ? 0
+               : long(hi.i - lo.i) * (hi.j - lo.j) * (hi.k - lo.k);
+  }
+};
+
+template <class F>
+void for_each(const Box& b, F&& f) {
+  const int nj = b.hi.j - b.lo.j, nk = b.hi.k - b.lo.k;
+  const int lines = nj * nk;
+#pragma omp parallel for schedule(static) if (lines > 1 && b.count() > 4096)
+  for (int line = 0; line < lines; ++line) {
+    const int j = b.lo.j + line % nj, k = b.lo.k + line / nj;
+#pragma omp simd
+    for (int i = b.lo.i; i < b.hi.i; ++i) f(i, j, k);
+  }
+}
+
+// Calls f(line_index) for n independent lines (e.g. tridiagonal solves).
+template <class F>
+void for_lines(int n, F&& f) {
+#pragma omp parallel for schedule(static) if (n > 8)
+  for (int l = 0; l < n; ++l) f(l);
+}
+
+// Deterministic reduction: per-line partial sums combined in a fixed order, so the sum does not
+// depend on the number of threads.
+template <class T, class F>
+T sum_lines(int n, F&& f) {
+  std::vector<T> part(n);
+#pragma omp parallel for schedule(static) if (n > 8)
+  for (int l = 0; l < n; ++l) part[l] = f(l);
+  T s{};
+  for (const T& p : part) s += p;
+  return s;
+}
+
+inline int threads() { return omp_get_max_threads(); }
+
+}  // namespace sg::par

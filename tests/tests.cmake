@@ -1,0 +1,1 @@
+# Test registry: sg_test(<label> <file in tests/<label>/> <layers it links>)
