@@ -1,1 +1,265 @@
-// placeholder, replaced as the layer lands
+#include "io/config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+
+namespace sg {
+
+namespace {
+
+// A section of the case file: typed reads with defaults and ranges; at the end every key that was
+// not read is an error.
+class Section {
+ public:
+  Section(const toml::table* t, std::string name, std::string file)
+      : t_(t), name_(std::move(name)), file_(std::move(file)) {}
+
+  template <class T>
+  void read(const char* key, T& out) {
+    used_.insert(key);
+    if (!t_) return;
+    const toml::node* n = t_->get(key);
+    if (!n) return;
+    if constexpr (std::is_same_v<T, bool>) {
+      if (!n->is_boolean()) fail(key, "a boolean (true or false)", *n);
+      out = *n->value<bool>();
+    } else if constexpr (std::is_integral_v<T>) {
+      if (!n->is_integer()) fail(key, "an integer", *n);
+      out = T(*n->value<int64_t>());
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!n->is_number()) fail(key, "a number", *n);
+      out = T(*n->value<double>());
+    } else {
+      if (!n->is_string()) fail(key, "a string", *n);
+      out = *n->value<std::string>();
+    }
+  }
+  template <class T>
+  void read(const char* key, T& out, T lo, T hi) {
+    read(key, out);
+    if (!(out >= lo && out <= hi))
+      input_error("{}: {}.{} = {} is out of range; expected a value in [{}, {}]", file_, name_, key,
+                  out, lo, hi);
+  }
+  void read_choice(const char* key, std::string& out, std::initializer_list<const char*> allowed) {
+    read(key, out);
+    for (const char* a : allowed)
+      if (out == a) return;
+    std::string list;
+    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + '"' + a + '"';
+    input_error("{}: {}.{} = \"{}\" is not allowed; expected one of {}", file_, name_, key, out,
+                list);
+  }
+  void read_vec3(const char* key, Vec3& out) {
+    used_.insert(key);
+    if (!t_) return;
+    const toml::node* n = t_->get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3 || !a->is_homogeneous(toml::node_type::none) ||
+        !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
+      fail(key, "an array of three numbers", *n);
+    for (int d = 0; d < 3; ++d) out[d] = *(*a)[d].value<double>();
+  }
+  bool has(const char* key) const { return t_ && t_->get(key); }
+  const toml::table* table() const { return t_; }
+  void mark(const char* key) { used_.insert(key); }
+  void finish() const {
+    if (!t_) return;
+    for (const auto& [k, v] : *t_) {
+      if (used_.count(std::string(k.str()))) continue;
+      std::string known;
+      for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
+      input_error("{}: unknown key '{}.{}' (known keys in [{}]: {})", file_, name_, k.str(), name_,
+                  known);
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const char* key, const char* expected, const toml::node& n) const {
+    std::ostringstream os;
+    n.visit([&](const auto& v) { os << v; });
+    input_error("{}: {}.{} = {} has the wrong type; expected {}", file_, name_, key, os.str(),
+                expected);
+  }
+  const toml::table* t_;
+  std::string name_, file_;
+  std::set<std::string> used_;
+};
+
+// Applies "section.key=value" to the parsed table (values parsed as TOML, bare words as strings).
+void apply_override(toml::table& root, const std::string& ov, const std::string& file) {
+  const auto eq = ov.find('=');
+  if (eq == std::string::npos || eq == 0)
+    input_error("--set {}: expected section.key=value", ov);
+  const std::string path = ov.substr(0, eq), value = ov.substr(eq + 1);
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos)
+    input_error("--set {}: expected a dotted key such as flow.mach", ov);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("v", value);  // a bare word: a string
+  }
+  toml::table* t = &root;
+  std::stringstream segs(path.substr(0, dot));
+  std::string seg;
+  while (std::getline(segs, seg, '.')) {
+    if (!t->contains(seg)) t->insert(seg, toml::table{});
+    toml::table* next = (*t)[seg].as_table();
+    if (!next) input_error("--set {}: '{}' in {} is not a section", ov, seg, file);
+    t = next;
+  }
+  t->insert_or_assign(path.substr(dot + 1), *parsed.get("v"));
+}
+
+const toml::table* sub(const toml::table& root, const char* name, const std::string& file) {
+  const toml::node* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) input_error("{}: '{}' must be a section [{}]", file, name, name);
+  return n->as_table();
+}
+
+void read_grid(const toml::table& root, GridConfig& g, const std::string& file) {
+  Section s(sub(root, "grid", file), "grid", file);
+  s.read_choice("type", g.type, {"naca", "plot3d", "cgns"});
+  s.read("airfoil", g.airfoil);
+  s.read("sharp_te", g.sharp_te);
+  s.read("ni", g.ni, 8, 1 << 16);
+  s.read("nj", g.nj, 4, 1 << 16);
+  s.read("n_wake", g.n_wake, 0, 1 << 15);
+  s.read("farfield", g.farfield, 20.0, 1e4);
+  s.read("wall_spacing", g.wall_spacing, 0.0, 0.1);
+  s.read("span", g.span, 1e-6, 1e6);
+  s.read("smoothing", g.smoothing, -1, 100000);
+  s.read("file", g.file);
+  s.mark("bc");
+  if (s.has("bc")) {
+    const toml::array* arr = s.table()->get("bc")->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      input_error("{}: grid.bc must be an array of tables [[grid.bc]]", file);
+    for (const auto& e : *arr) {
+      BcSpec b;
+      Section bs(e.as_table(), "grid.bc", file);
+      bs.read("block", b.block, 1, 1 << 20);
+      bs.read_choice("face", b.face, {"imin", "imax", "jmin", "jmax", "kmin", "kmax"});
+      bs.read_choice("type", b.type, {"wall", "farfield", "symmetry"});
+      bs.read("name", b.name);
+      bs.finish();
+      g.bc.push_back(b);
+    }
+  }
+  s.finish();
+  if (g.type != "naca" && g.file.empty())
+    input_error("{}: grid.type = \"{}\" needs grid.file", file, g.type);
+  if (g.type == "naca" && g.n_wake * 2 >= g.ni)
+    input_error("{}: grid.n_wake = {} leaves no cells on the airfoil; expected 2*n_wake < grid.ni "
+                "= {}", file, g.n_wake, g.ni);
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& source,
+                      const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    input_error("{}:{}:{}: malformed TOML: {}", source, b.line, b.column, e.description());
+  }
+  for (const auto& ov : overrides) apply_override(root, ov, source);
+
+  CaseConfig c;
+  c.file = source;
+  {
+    Section s(&root, "", source);
+    for (const char* k : {"grid", "flow", "numerics", "solver", "multigrid", "reference", "output"})
+      s.mark(k);
+    s.read("name", c.name);
+    for (const auto& [k, v] : root)
+      if (std::string(k.str()) != "name" && !v.is_table())
+        input_error("{}: unknown top-level key '{}' (expected sections grid, flow, numerics, "
+                    "solver, multigrid, reference, output)", source, k.str());
+    s.finish();
+  }
+  read_grid(root, c.grid, source);
+  {
+    Section s(sub(root, "flow", source), "flow", source);
+    s.read("mach", c.flow.mach, 0.01, 10.0);
+    s.read("alpha_deg", c.flow.alpha_deg, -90.0, 90.0);
+    s.read("beta_deg", c.flow.beta_deg, -90.0, 90.0);
+    s.read("gamma", c.flow.gamma, 1.01, 2.0);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "numerics", source), "numerics", source);
+    std::string kind = "matrix";
+    s.read_choice("dissipation", kind, {"matrix", "scalar"});
+    c.dissipation.kind =
+        kind == "matrix" ? DissipationParams::Kind::Matrix : DissipationParams::Kind::Scalar;
+    s.read("k2", c.dissipation.k2, 0.0, 4.0);
+    s.read("k4", c.dissipation.k4, 0.0, 0.25);
+    s.read("sigma", c.dissipation.sigma, 0.0, 1.0);
+    s.read("vl", c.dissipation.vl, 0.0, 1.0);
+    s.read("vn", c.dissipation.vn, 0.0, 1.0);
+    s.read("k2_coarse", c.dissipation.k2_coarse, 0.0, 2.0);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "solver", source), "solver", source);
+    s.read("cfl", c.rk.cfl, 0.01, 20.0);
+    s.read("smoothing", c.rk.smoothing);
+    s.read("cfl_star", c.rk.cfl_star, 0.1, 10.0);
+    s.read("psi", c.rk.psi, 0.0, 1.0);
+    s.read("max_cycles", c.steady.max_cycles, 1, 10000000);
+    s.read("residual_drop", c.steady.residual_drop, 0.0, 16.0);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "multigrid", source), "multigrid", source);
+    s.read("levels", c.multigrid.levels, 1, 8);
+    s.read_choice("cycle", c.multigrid.cycle, {"V", "W"});
+    s.finish();
+  }
+  {
+    Section s(sub(root, "reference", source), "reference", source);
+    c.reference_area_given = s.has("area");
+    s.read("area", c.reference.area, 1e-12, 1e12);
+    s.read("length", c.reference.length, 1e-12, 1e12);
+    s.read_vec3("moment_point", c.reference.moment_point);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "output", source), "output", source);
+    s.read("monitor_every", c.output.monitor_every, 1, 1000000);
+    s.read("cgns", c.output.cgns);
+    s.finish();
+  }
+  return c;
+}
+
+CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  if (fs::is_directory(p)) p /= "case.toml";
+  std::ifstream in(p);
+  if (!in) input_error("{}: cannot open the case file (expected a case directory with case.toml "
+                       "or a .toml file)", p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  CaseConfig c = parse_case(ss.str(), p.string(), overrides);
+  if (c.name.empty()) c.name = p.parent_path().filename().string();
+  // Grid files are relative to the case file.
+  if (!c.grid.file.empty() && fs::path(c.grid.file).is_relative())
+    c.grid.file = (p.parent_path() / c.grid.file).string();
+  return c;
+}
+
+}  // namespace sg

@@ -1,0 +1,76 @@
+#include "io/case_setup.hpp"
+
+#include "core/error.hpp"
+#include "gridgen/airfoil.hpp"
+#include "gridio/cgns_io.hpp"
+#include "gridio/plot3d.hpp"
+#include "solver/operator.hpp"
+
+namespace sg {
+
+namespace {
+
+Side parse_side(const std::string& s) {
+  for (int i = 0; i < 6; ++i)
+    if (s == side_name(Side(i))) return Side(i);
+  throw std::logic_error("bad face name " + s);  // checked by the config reader
+}
+
+BcType parse_bc(const std::string& s) {
+  if (s == "wall") return BcType::Wall;
+  if (s == "farfield") return BcType::Farfield;
+  return BcType::Symmetry;
+}
+
+}  // namespace
+
+Grid make_case_grid(const CaseConfig& c, std::string* source) {
+  const GridConfig& g = c.grid;
+  Grid grid;
+  std::string src;
+  if (g.type == "naca") {
+    gridgen::CGridSpec spec;
+    spec.airfoil = g.airfoil;
+    spec.sharp_te = g.sharp_te;
+    spec.n_wake = g.n_wake > 0 ? g.n_wake : g.ni / 6;
+    spec.n_airfoil = g.ni - 2 * spec.n_wake;
+    spec.n_normal = g.nj;
+    spec.farfield = g.farfield;
+    spec.wall_spacing = g.wall_spacing;
+    spec.span = g.span;
+    if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+    grid = gridgen::make_airfoil_cgrid(spec);
+    src = fmt::format("{} (built-in NACA {} C grid)", c.file, g.airfoil);
+  } else {
+    src = g.file;
+    grid = g.type == "plot3d" ? read_plot3d(g.file) : read_cgns(g.file);
+    for (const auto& b : g.bc) {
+      if (b.block > int(grid.blocks.size()))
+        input_error("{}: grid.bc names block {} but {} has {} blocks", c.file, b.block, g.file,
+                    grid.blocks.size());
+      const Block& blk = grid.blocks[b.block - 1];
+      grid.patches.push_back(
+          {b.block - 1, whole_face(blk, parse_side(b.face)), parse_bc(b.type), b.name});
+    }
+    if (g.type == "plot3d") find_connections(grid);
+  }
+  validate_topology(grid, src);
+  if (source) *source = src;
+  return grid;
+}
+
+FlowParams make_flow_params(const CaseConfig& c) {
+  FlowParams fp;
+  fp.gas.gamma = c.flow.gamma;
+  fp.inf = freestream(c.flow.mach, c.flow.alpha_deg, c.flow.beta_deg, fp.gas);
+  fp.diss = c.dissipation;
+  return fp;
+}
+
+ReferenceValues make_reference(const CaseConfig& c) {
+  ReferenceValues r = c.reference;
+  if (!c.reference_area_given) r.area = c.grid.type == "naca" ? c.grid.span : 1.0;
+  return r;
+}
+
+}  // namespace sg

@@ -1,0 +1,98 @@
+#include "mesh/metrics.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace sg {
+
+namespace {
+
+// Area vector of the face normal to d whose lowest node is (i,j,k); it points along +d.
+Vec3 face_area(const Block& b, int d, Index3 n0, Vec3* centre) {
+  const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+  Index3 n1 = n0, n2 = n0, n3 = n0;
+  n1[t1] += 1;
+  n2[t1] += 1;
+  n2[t2] += 1;
+  n3[t2] += 1;
+  const Vec3 xa = b.node(n0.i, n0.j, n0.k), xb = b.node(n1.i, n1.j, n1.k);
+  const Vec3 xc = b.node(n2.i, n2.j, n2.k), xd = b.node(n3.i, n3.j, n3.k);
+  if (centre) *centre = 0.25 * (xa + xb + xc + xd);
+  return 0.5 * cross(xc - xa, xd - xb);
+}
+
+}  // namespace
+
+BlockGeometry compute_geometry(const Block& b, const std::string& source) {
+  BlockGeometry g;
+  g.lay = Layout(b.cells);
+  const Layout& L = g.lay;
+  for (int d = 0; d < 3; ++d)
+    for (int c = 0; c < 3; ++c) g.S[d][c].assign(L.size, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    par::for_each(L.faces(d), [&](int i, int j, int k) {
+      const Vec3 s = face_area(b, d, {i, j, k}, nullptr);
+      const long f = L.idx(i, j, k);
+      g.S[d][0][f] = s.x;
+      g.S[d][1][f] = s.y;
+      g.S[d][2][f] = s.z;
+    });
+  }
+  const long nc = b.cell_count();
+  g.vol.assign(L.size, 0.0);
+  g.centre.assign(nc, Vec3{});
+  const Index3 n = b.cells;
+  par::for_each(L.interior(), [&](int i, int j, int k) {
+    const long c = i + long(n.i) * (j + long(n.j) * k);
+    // Node average as the cell centre; coordinates relative to it keep the volume sum accurate.
+    Vec3 xc{};
+    for (int dk = 0; dk < 2; ++dk)
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) xc += b.node(i + di, j + dj, k + dk);
+    xc = 0.125 * xc;
+    real v = 0;
+    for (int d = 0; d < 3; ++d) {
+      for (int side = 0; side < 2; ++side) {
+        Index3 n0{i, j, k};
+        n0[d] += side;
+        Vec3 xf;
+        const Vec3 s = face_area(b, d, n0, &xf);
+        v += (side ? 1.0 : -1.0) * dot(xf - xc, s);
+      }
+    }
+    g.vol[L.idx(i, j, k)] = v / 3.0;
+    g.centre[c] = xc;
+  });
+  for (long c = 0; c < nc; ++c) {
+    const int i = int(c % n.i), j = int((c / n.i) % n.j), k = int(c / (long(n.i) * n.j));
+    if (!(g.vol[L.idx(i, j, k)] > 0.0)) {
+      input_error("{}: block '{}': cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) has volume {:.3e}; "
+                  "expected a positive volume (right-handed i, j, k and no folded cells)",
+                  source, b.name, i, j, k, g.centre[c].x, g.centre[c].y, g.centre[c].z,
+                  g.vol[L.idx(i, j, k)]);
+    }
+  }
+  return g;
+}
+
+real max_closure_error(const BlockGeometry& g) {
+  const Layout& L = g.lay;
+  real worst = 0;
+  for (int k = 0; k < L.n.k; ++k)
+    for (int j = 0; j < L.n.j; ++j)
+      for (int i = 0; i < L.n.i; ++i) {
+        const long c = L.idx(i, j, k);
+        Vec3 sum{};
+        real scale = 0;
+        for (int d = 0; d < 3; ++d) {
+          const Vec3 lo = g.face(d, c), hi = g.face(d, c + L.stride(d));
+          sum += hi - lo;
+          scale += norm(lo) + norm(hi);
+        }
+        worst = std::max(worst, norm(sum) / (scale / 6));
+      }
+  return worst;
+}
+
+}  // namespace sg

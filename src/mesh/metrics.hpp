@@ -1,0 +1,32 @@
+// Cell-centred finite-volume geometry of one block: face area vectors and cell volumes.
+// Face area of the bilinear quad (a, b, c, d) is S = ½ (c − a) × (d − b); each face is computed
+// once and shared by its two cells, so Σ_faces S = 0 per cell to round-off and a uniform flow is
+// preserved on any grid. Volume by the divergence theorem, V = ⅓ Σ_f x̄_f · S_f.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "mesh/grid.hpp"
+#include "mesh/layout.hpp"
+
+namespace sg {
+
+struct BlockGeometry {
+  Layout lay;
+  std::array<std::array<std::vector<real>, 3>, 3> S;  // S[d][component], face arrays
+  std::vector<real> vol;                               // cell volumes (layout; 0 in ghosts)
+  std::vector<Vec3> centre;                            // cell centres (interior cells)
+  std::array<bool, 3> active{true, true, true};        // false: one cell between two symmetry planes
+
+  Vec3 face(int d, long f) const { return {S[d][0][f], S[d][1][f], S[d][2][f]}; }
+};
+
+// Computes the geometry of block `b`. Throws InputError naming `source`, the block and the first
+// cell whose volume is not positive.
+BlockGeometry compute_geometry(const Block& b, const std::string& source);
+
+// Sum of |Σ_faces S| over the cells of a block relative to the mean face area: a closure check.
+real max_closure_error(const BlockGeometry& g);
+
+}  // namespace sg

@@ -1,0 +1,37 @@
+// Integrated loads on the wall patches: pressure force F = −Σ (p − p∞) S_f (S_f the wall face
+// area vector pointing into the fluid, p the first interior cell's, consistent with the wall BC),
+// moment M = Σ (x_f − x_ref) × dF, and coefficients on the reference values.
+#pragma once
+#include <vector>
+
+#include "solver/operator.hpp"
+
+namespace sg {
+
+struct ReferenceValues {
+  real area = 1;                // reference area (2D slab: chord × span)
+  real length = 1;              // reference chord for moments
+  Vec3 moment_point{0.25, 0, 0};
+};
+
+struct Forces {
+  Vec3 force{}, moment{};
+  real CL = 0, CD = 0, CY = 0, CM = 0;  // CM: pitching moment, nose up positive
+};
+
+Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref);
+
+struct SurfacePoint {
+  Vec3 x;       // face centre
+  Vec3 normal;  // unit normal into the fluid
+  real cp = 0;
+  std::string patch;
+};
+std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp);
+
+// Cp = (p − p∞)/(½ ρ∞ |q∞|²).
+inline real pressure_coefficient(real p, const Primitive& inf) {
+  return (p - inf.p) / (0.5 * inf.rho * dot(inf.q, inf.q));
+}
+
+}  // namespace sg

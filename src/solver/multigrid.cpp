@@ -1,0 +1,330 @@
+#include "solver/multigrid.hpp"
+
+#include "core/error.hpp"
+
+namespace sg {
+
+namespace {
+
+int twos(int n) {
+  int t = 0;
+  while (n > 0 && n % 2 == 0) n /= 2, ++t;
+  return t;
+}
+
+// Which directions of block b coarsen: all but one-cell directions between symmetry planes.
+std::array<bool, 3> coarsened(const Grid& g, int ib) {
+  std::array<bool, 3> c{true, true, true};
+  for (int d = 0; d < 3; ++d) {
+    if (g.blocks[ib].cells[d] != 1) continue;
+    c[d] = false;
+  }
+  return c;
+}
+
+FaceRange halve(FaceRange r, const std::array<bool, 3>& c) {
+  for (int d = 0; d < 3; ++d)
+    if (c[d]) r.begin[d] /= 2, r.end[d] /= 2;
+  return r;
+}
+
+struct FlowAdd : ResidualHook {
+  void add(Level& lv, int) override {
+    for (auto& b : lv.blocks) {
+      if (b.P.c[0].empty()) continue;
+      const Layout& L = b.lay();
+      par::for_each(L.interior(), [&](int i, int j, int k) {
+        const long c = L.idx(i, j, k);
+        for (int q = 0; q < NVAR; ++q) b.R.c[q][c] += b.P.c[q][c];
+      });
+    }
+  }
+};
+
+}  // namespace
+
+int max_multigrid_levels(const Grid& g, std::string* reason) {
+  int best = 64;
+  auto limit = [&](int t, const std::string& why) {
+    if (t + 1 < best) {
+      best = t + 1;
+      if (reason) *reason = why;
+    }
+  };
+  for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
+    const auto c = coarsened(g, int(ib));
+    for (int d = 0; d < 3; ++d)
+      if (c[d])
+        limit(twos(g.blocks[ib].cells[d]),
+              fmt::format("block '{}' has {} cells in direction {}", g.blocks[ib].name,
+                          g.blocks[ib].cells[d], "ijk"[d]));
+  }
+  auto range_limit = [&](int ib, const FaceRange& r, const std::string& what) {
+    const auto c = coarsened(g, ib);
+    for (int d = 0; d < 3; ++d)
+      if (c[d]) {
+        limit(twos(r.begin[d] == 0 ? 1 << 20 : r.begin[d]),
+              fmt::format("{} starts at node {} in direction {}", what, r.begin[d], "ijk"[d]));
+        limit(twos(r.end[d] == 0 ? 1 << 20 : r.end[d]),
+              fmt::format("{} ends at node {} in direction {}", what, r.end[d], "ijk"[d]));
+      }
+  };
+  for (const auto& p : g.patches) range_limit(p.block, p.range, "patch '" + p.name + "'");
+  for (const auto& cn : g.connections) {
+    range_limit(cn.block_a, cn.range_a, "connection '" + cn.name + "'");
+    range_limit(cn.block_b, cn.range_b, "connection '" + cn.name + "'");
+  }
+  return best;
+}
+
+BlockGeometry agglomerate(const BlockGeometry& f) {
+  BlockGeometry c;
+  std::array<int, 3> r{};
+  Index3 n;
+  for (int d = 0; d < 3; ++d) {
+    r[d] = f.active[d] && f.lay.n[d] > 1 ? 2 : 1;
+    n[d] = f.lay.n[d] / r[d];
+  }
+  c.lay = Layout(n);
+  c.active = f.active;
+  const Layout& L = c.lay;
+  const Layout& F = f.lay;
+  for (int d = 0; d < 3; ++d)
+    for (int q = 0; q < 3; ++q) c.S[d][q].assign(L.size, 0.0);
+  c.vol.assign(L.size, 0.0);
+  c.centre.assign(std::size_t(n.i) * n.j * n.k, Vec3{});
+  // Faces: a coarse face is the sum of the fine faces it covers, so closure is inherited.
+  for (int d = 0; d < 3; ++d) {
+    const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    par::for_each(L.faces(d), [&](int i, int j, int k) {
+      const Index3 C{i, j, k};
+      Index3 f0;
+      for (int e = 0; e < 3; ++e) f0[e] = C[e] * r[e];
+      for (int q = 0; q < 3; ++q) {
+        real s = 0;
+        for (int b = 0; b < r[t2]; ++b)
+          for (int a = 0; a < r[t1]; ++a) {
+            Index3 fi = f0;
+            fi[t1] += a;
+            fi[t2] += b;
+            s += f.S[d][q][F.idx(fi)];
+          }
+        c.S[d][q][L.idx(C)] = s;
+      }
+    });
+  }
+  par::for_each(L.interior(), [&](int i, int j, int k) {
+    real v = 0;
+    Vec3 x{};
+    for (int dk = 0; dk < r[2]; ++dk)
+      for (int dj = 0; dj < r[1]; ++dj)
+        for (int di = 0; di < r[0]; ++di) {
+          const Index3 fi{i * r[0] + di, j * r[1] + dj, k * r[2] + dk};
+          const real fv = f.vol[F.idx(fi)];
+          v += fv;
+          x += fv * f.centre[fi.i + long(F.n.i) * (fi.j + long(F.n.j) * fi.k)];
+        }
+    c.vol[L.idx(i, j, k)] = v;
+    c.centre[i + long(n.i) * (j + long(n.j) * k)] = (1 / v) * x;
+  });
+  return c;
+}
+
+Multigrid::Multigrid(const Grid& grid, const std::string& source, const FlowParams& fp,
+                     const RkParams& rk, MultigridParams mp)
+    : rk_(rk), mp_(mp) {
+  std::string why;
+  const int possible = max_multigrid_levels(grid, &why);
+  if (mp.levels > possible)
+    input_error("multigrid.levels = {}: the grid of {} allows at most {} level{} ({}); expected "
+                "levels in [1, {}]",
+                mp.levels, source, possible, possible == 1 ? "" : "s", why, possible);
+  lv_.push_back(make_fine_level(grid, source, fp.inf, fp.gas));
+  fp_.push_back(fp);
+  std::vector<BoundaryPatch> patches = grid.patches;
+  std::vector<Connection> conns = grid.connections;
+  for (int l = 1; l < mp.levels; ++l) {
+    std::vector<BlockGeometry> geos;
+    for (const auto& b : lv_.back().blocks) geos.push_back(agglomerate(b.geo));
+    for (auto& p : patches) p.range = halve(p.range, coarsened(grid, p.block));
+    for (auto& c : conns) {
+      c.range_a = halve(c.range_a, coarsened(grid, c.block_a));
+      c.range_b = halve(c.range_b, coarsened(grid, c.block_b));
+    }
+    lv_.push_back(make_level(std::move(geos), patches, conns, fp.inf, fp.gas));
+    for (auto& b : lv_.back().blocks) {
+      b.P.resize(b.lay().size);
+      b.Wstart.resize(b.lay().size);
+    }
+    FlowParams coarse = fp;
+    coarse.diss.first_order = true;
+    fp_.push_back(coarse);
+  }
+}
+
+std::size_t Multigrid::memory_bytes() const {
+  std::size_t n = 0;
+  auto add = [&](const std::vector<real>& v) { n += v.capacity() * sizeof(real); };
+  for (const auto& lv : lv_)
+    for (const auto& b : lv.blocks) {
+      for (const Field* f : {&b.W, &b.W0, &b.Rc, &b.Rd, &b.R, &b.Fc, &b.Fd, &b.P, &b.Wstart})
+        for (const auto& a : f->c) add(a);
+      for (const auto& a : {&b.p, &b.dt, &b.geo.vol}) add(*a);
+      for (int d = 0; d < 3; ++d) {
+        add(b.lam[d]);
+        add(b.scale[d]);
+        for (const auto& a : b.geo.S[d]) add(a);
+      }
+      n += b.geo.centre.capacity() * sizeof(Vec3);
+    }
+  return n;
+}
+
+void Multigrid::restrict_solution(int l) {
+  Level& f = lv_[l];
+  Level& c = lv_[l + 1];
+  for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    FlowBlock& fb = f.blocks[ib];
+    FlowBlock& cb = c.blocks[ib];
+    const Layout& F = fb.lay();
+    const Layout& L = cb.lay();
+    Index3 r;
+    for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
+    par::for_each(L.interior(), [&](int i, int j, int k) {
+      State s;
+      for (int dk = 0; dk < r[2]; ++dk)
+        for (int dj = 0; dj < r[1]; ++dj)
+          for (int di = 0; di < r[0]; ++di) {
+            const long fi = F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk);
+            s = s + fb.geo.vol[fi] * fb.W.at(fi);
+          }
+      const long ci = L.idx(i, j, k);
+      cb.W.set(ci, (1 / cb.geo.vol[ci]) * s);
+    });
+  }
+}
+
+namespace {
+
+// Σ over the fine children of each coarse cell of the fine residual (Rc − Rd + P).
+void restrict_residual(const Level& f, Level& c) {
+  for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    const FlowBlock& fb = f.blocks[ib];
+    FlowBlock& cb = c.blocks[ib];
+    const Layout& F = fb.lay();
+    const Layout& L = cb.lay();
+    Index3 r;
+    for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
+    const bool forced = !fb.P.c[0].empty();
+    par::for_each(L.interior(), [&](int i, int j, int k) {
+      const long ci = L.idx(i, j, k);
+      for (int q = 0; q < NVAR; ++q) {
+        real s = 0;
+        for (int dk = 0; dk < r[2]; ++dk)
+          for (int dj = 0; dj < r[1]; ++dj)
+            for (int di = 0; di < r[0]; ++di) {
+              const long fi = F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk);
+              s += fb.Rc.c[q][fi] - fb.Rd.c[q][fi] + (forced ? fb.P.c[q][fi] : 0);
+            }
+        // P = Σ R_fine − R_coarse(W_start): the coarse problem is driven by the fine residual.
+        cb.P.c[q][ci] = s - (cb.Rc.c[q][ci] - cb.Rd.c[q][ci]);
+      }
+    });
+  }
+}
+
+void evaluate_residual(Level& lv, const FlowParams& fp) {
+  fill_ghosts(lv, fp);
+  spectral_radii(lv, fp);
+  residual(lv, fp, true, 1.0);
+}
+
+}  // namespace
+
+void Multigrid::prolongate_correction(int l) {
+  Level& f = lv_[l];
+  Level& c = lv_[l + 1];
+  // Coarse corrections in R (scratch), ghosts filled across connections and by zero gradient at
+  // boundaries, so the interpolation stencil is complete next to block faces.
+  for (auto& cb : c.blocks) {
+    const Layout& L = cb.lay();
+    for (int q = 0; q < NVAR; ++q) std::fill(cb.R.c[q].begin(), cb.R.c[q].end(), 0.0);
+    par::for_each(L.interior(), [&](int i, int j, int k) {
+      const long ci = L.idx(i, j, k);
+      for (int q = 0; q < NVAR; ++q) cb.R.c[q][ci] = cb.W.c[q][ci] - cb.Wstart.c[q][ci];
+    });
+  }
+  for (const auto& bf : c.boundaries) {
+    FlowBlock& b = c.blocks[bf.view.block];
+    const FaceView& v = bf.view;
+    for (int m = 0; m < v.nm; ++m)
+      for (int l2 = 0; l2 < v.nl; ++l2)
+        for (int q = 0; q < NVAR; ++q)
+          b.R.c[q][v.ghost(l2, m, 1)] = b.R.c[q][v.interior(l2, m, 1)];
+  }
+  for (const auto& cc : c.connections)
+    for (int q = 0; q < NVAR; ++q)
+      for (std::size_t n = 0; n < cc.dst.size(); ++n)
+        c.blocks[cc.block_a].R.c[q][cc.dst[n]] = c.blocks[cc.block_b].R.c[q][cc.src[n]];
+  for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    FlowBlock& fb = f.blocks[ib];
+    const FlowBlock& cb = c.blocks[ib];
+    const Layout& F = fb.lay();
+    const Layout& L = cb.lay();
+    Index3 r;
+    for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
+    par::for_each(F.interior(), [&](int i, int j, int k) {
+      // Trilinear in index space: weight ¾ to the parent, ¼ to the neighbour on the child's side,
+      // per coarsened direction. A neighbour outside the block in two or more directions (a
+      // corner ghost, never filled) is replaced by the parent.
+      const Index3 fi{i, j, k};
+      Index3 P, off;
+      for (int d = 0; d < 3; ++d) {
+        P[d] = fi[d] / r[d];
+        off[d] = r[d] == 1 ? 0 : (fi[d] % 2 == 0 ? -1 : 1);
+      }
+      State corr;
+      for (int c2 = 0; c2 < 2; ++c2)
+        for (int c1 = 0; c1 < 2; ++c1)
+          for (int c0 = 0; c0 < 2; ++c0) {
+            const int sel[3] = {c0, c1, c2};
+            real w = 1;
+            Index3 q = P;
+            int outside = 0;
+            bool skip = false;
+            for (int d = 0; d < 3; ++d) {
+              if (off[d] == 0) {
+                if (sel[d]) skip = true;
+                continue;
+              }
+              w *= sel[d] ? 0.25 : 0.75;
+              if (sel[d]) q[d] += off[d];
+              if (q[d] < 0 || q[d] >= L.n[d]) ++outside;
+            }
+            if (skip) continue;
+            if (outside > 1) q = P;
+            corr = corr + w * cb.R.at(L.idx(q));
+          }
+      fb.W.add(F.idx(fi), corr);
+    });
+  }
+}
+
+real Multigrid::cycle_at(int l) {
+  FlowAdd hook;
+  const real rms = rk_cycle(lv_[l], fp_[l], rk_, l > 0 ? &hook : nullptr);
+  if (l + 1 == levels()) return rms;
+  Level& c = lv_[l + 1];
+  restrict_solution(l);
+  for (auto& b : c.blocks) b.Wstart = b.W;
+  evaluate_residual(lv_[l], fp_[l]);
+  evaluate_residual(c, fp_[l + 1]);
+  restrict_residual(lv_[l], c);
+  for (int g = 0; g < mp_.gamma; ++g) cycle_at(l + 1);
+  prolongate_correction(l);
+  return rms;
+}
+
+real Multigrid::cycle() { return cycle_at(0); }
+
+}  // namespace sg

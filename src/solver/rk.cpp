@@ -1,0 +1,146 @@
+#include "solver/rk.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace sg {
+
+void local_time_step(Level& lv, const RkParams& rk) {
+  for (auto& b : lv.blocks) {
+    const Layout& L = b.lay();
+    par::for_each(L.interior(), [&](int i, int j, int k) {
+      const long c = L.idx(i, j, k);
+      b.dt[c] = rk.cfl * b.geo.vol[c] / (b.lam[0][c] + b.lam[1][c] + b.lam[2][c]);
+    });
+  }
+}
+
+namespace {
+
+// Smooths R along direction d of block b by the Thomas algorithm, one line at a time.
+void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
+  const Layout& L = b.lay();
+  const int t1 = (d + 1) % 3, t2 = (d + 2) % 3, n = L.n[d];
+  const long s = L.stride(d);
+  const real ratio = rk.cfl / rk.cfl_star;
+  par::for_lines(L.n[t1] * L.n[t2], [&](int line) {
+    thread_local std::vector<real> eps, cp, inv;  // scratch, allocated once per thread
+    eps.resize(n);
+    cp.resize(n);
+    inv.resize(n);
+    Index3 c0{0, 0, 0};
+    c0[t1] = line % L.n[t1];
+    c0[t2] = line / L.n[t1];
+    const long start = L.idx(c0);
+    for (int i = 0; i < n; ++i) {
+      const long c = start + i * s;
+      const real ld = b.lam[d][c], lo = b.lam[t1][c] + b.lam[t2][c];
+      const real r = ratio * ld / (ld + rk.psi * lo);
+      eps[i] = std::max(real(0), 0.25 * (r * r - 1));
+    }
+    // Tridiagonal rows: −ε_i x_{i−1} + (1 + 2ε_i) x_i − ε_i x_{i+1} = R_i, with x_{−1} = x_0 and
+    // x_n = x_{n−1} (zero gradient) at the ends. Forward elimination once, then five right sides.
+    std::vector<real>& e = eps;
+    auto diag = [&](int i) { return 1 + (i > 0 ? e[i] : 0) + (i < n - 1 ? e[i] : 0); };
+    real denom = diag(0);
+    cp[0] = n > 1 ? -e[0] / denom : 0;
+    inv[0] = 1 / denom;
+    for (int i = 1; i < n; ++i) {
+      denom = diag(i) + e[i] * cp[i - 1];
+      inv[i] = 1 / denom;
+      cp[i] = i < n - 1 ? -e[i] / denom : 0;
+    }
+    for (int q = 0; q < NVAR; ++q) {
+      real* R = b.R.c[q].data() + start;
+      R[0] *= inv[0];
+      for (int i = 1; i < n; ++i) R[i * s] = (R[i * s] + e[i] * R[(i - 1) * s]) * inv[i];
+      for (int i = n - 2; i >= 0; --i) R[i * s] -= cp[i] * R[(i + 1) * s];
+    }
+  });
+}
+
+}  // namespace
+
+void smooth_residual(Level& lv, const RkParams& rk) {
+  if (!rk.smoothing) return;
+  for (auto& b : lv.blocks)
+    for (int d = 0; d < 3; ++d)
+      if (b.geo.active[d] && b.lay().n[d] > 1) smooth_direction(b, d, rk);
+}
+
+real density_residual_rms(const Level& lv) {
+  real sum = 0;
+  for (const auto& b : lv.blocks) {
+    const Layout& L = b.lay();
+    const int lines = L.n.j * L.n.k;
+    sum += par::sum_lines<real>(lines, [&](int line) {
+      const int j = line % L.n.j, k = line / L.n.j;
+      real s = 0;
+      for (int i = 0; i < L.n.i; ++i) {
+        const long c = L.idx(i, j, k);
+        const real r = (b.Rc.c[0][c] - b.Rd.c[0][c]) / b.geo.vol[c];
+        s += r * r;
+      }
+      return s;
+    });
+  }
+  return std::sqrt(sum / real(lv.cells));
+}
+
+real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk, ResidualHook* hook) {
+  for (auto& b : lv.blocks) b.W0 = b.W;
+  real rms = 0;
+  for (int q = 0; q < 5; ++q) {
+    fill_ghosts(lv, fp);
+    const bool diss = rk_beta[q] > 0;
+    if (q == 0) {
+      spectral_radii(lv, fp);
+      local_time_step(lv, rk);
+    }
+    residual(lv, fp, diss, rk_beta[q]);
+    if (q == 0) rms = density_residual_rms(lv);
+    for (auto& b : lv.blocks) {
+      const Layout& L = b.lay();
+      par::for_each(L.interior(), [&](int i, int j, int k) {
+        const long c = L.idx(i, j, k);
+        for (int v = 0; v < NVAR; ++v) b.R.c[v][c] = b.Rc.c[v][c] - b.Rd.c[v][c];
+      });
+    }
+    if (hook) hook->add(lv, q);
+    smooth_residual(lv, rk);
+    for (auto& b : lv.blocks) {
+      const Layout& L = b.lay();
+      const real a = rk_alpha[q];
+      par::for_each(L.interior(), [&](int i, int j, int k) {
+        const long c = L.idx(i, j, k);
+        const real f = a * b.dt[c] / b.geo.vol[c];
+        for (int v = 0; v < NVAR; ++v) b.W.c[v][c] = b.W0.c[v][c] - f * b.R.c[v][c];
+      });
+    }
+  }
+  return rms;
+}
+
+void check_state(const Level& lv, const Gas& gas) {
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    const FlowBlock& b = lv.blocks[ib];
+    const Layout& L = b.lay();
+    for (int k = 0; k < L.n.k; ++k)
+      for (int j = 0; j < L.n.j; ++j)
+        for (int i = 0; i < L.n.i; ++i) {
+          const long c = L.idx(i, j, k);
+          const State w = b.W.at(c);
+          const real rho = w.density(), p = pressure(w, gas);
+          if (std::isfinite(rho) && std::isfinite(p) && rho > 0 && p > 0) continue;
+          const Vec3 x = b.geo.centre[b.interior_index(i, j, k)];
+          throw DivergenceError(fmt::format(
+              "solution diverged: block {} cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) has "
+              "density {:.4g} and pressure {:.4g}",
+              ib + 1, i, j, k, x.x, x.y, x.z, rho, p));
+        }
+  }
+}
+
+}  // namespace sg

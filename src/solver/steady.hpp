@@ -1,0 +1,41 @@
+// Steady driver: pseudo-time cycles until the residual has dropped by the requested orders or
+// the cycle cap is reached. The loop reads like the algorithm; monitoring is a callback.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "solver/forces.hpp"
+#include "solver/rk.hpp"
+
+namespace sg {
+
+struct SteadyParams {
+  int max_cycles = 2000;
+  real residual_drop = 10;  // orders of magnitude of the density residual
+};
+
+struct CycleRecord {
+  int cycle = 0;
+  real residual = 0;  // density residual RMS
+  real drop = 0;      // orders below the first cycle
+  Forces forces;
+  real seconds = 0;
+};
+
+struct SteadyResult {
+  std::vector<CycleRecord> history;
+  bool converged = false;
+  real drop = 0;
+  int cycles = 0;
+  real seconds = 0;
+};
+
+// One pseudo-time cycle of whatever scheme the caller uses (single grid RK or a multigrid cycle);
+// returns the fine-level density residual at its start.
+using CycleFn = std::function<real()>;
+using MonitorFn = std::function<void(const CycleRecord&, const SteadyParams&)>;
+
+SteadyResult run_steady(Level& fine, const FlowParams& fp, const ReferenceValues& ref,
+                        const SteadyParams& sp, const CycleFn& cycle, const MonitorFn& monitor);
+
+}  // namespace sg

@@ -1,0 +1,153 @@
+// FAS multigrid transfers and the equivalence of multigrid and single-grid solutions.
+#include <gtest/gtest.h>
+
+#include "../support/grids.hpp"
+#include "core/error.hpp"
+#include "solver/multigrid.hpp"
+#include "solver/steady.hpp"
+
+using namespace sg;
+using namespace sg::testing;
+
+namespace {
+
+FlowParams channel_params() {
+  FlowParams fp;
+  fp.inf = freestream(0.5, 0.0, 0.0, fp.gas);
+  return fp;
+}
+
+Grid two_box_grid() {
+  Grid g;
+  const Index3 n{8, 8, 4};
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return Vec3{s, t, 0.5 * u}; }, "a"));
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return Vec3{1 + s, t, 0.5 * u}; }, "b"));
+  for (int b = 0; b < 2; ++b)
+    for (int s = 0; s < 6; ++s)
+      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
+        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "ff"});
+  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax), whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "c"});
+  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin), whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "c"});
+  return g;
+}
+
+}  // namespace
+
+TEST(Multigrid, LevelsLimitedByGridDimensions) {
+  const Grid g = bump_channel(48, 16);  // 48 = 16·3: four halvings in i, four in j
+  EXPECT_EQ(max_multigrid_levels(g), 5);
+  const FlowParams fp = channel_params();
+  try {
+    Multigrid mg(g, "bump.cgns", fp, RkParams{}, {6, 2});
+    FAIL() << "six levels accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 5 levels"), std::string::npos) << e.what();
+  }
+  Multigrid mg(g, "bump", fp, RkParams{}, {3, 2});
+  EXPECT_EQ(mg.level(1).blocks[0].lay().n, (Index3{24, 8, 1}));  // slab not coarsened
+  EXPECT_EQ(mg.level(2).blocks[0].lay().n, (Index3{12, 4, 1}));
+  EXPECT_FALSE(mg.level(2).blocks[0].geo.active[2]);
+}
+
+TEST(Multigrid, AgglomerationKeepsVolumeAndClosure) {
+  Grid g = bump_channel(32, 16, 0.1);
+  const FlowParams fp = channel_params();
+  Multigrid mg(g, "bump", fp, RkParams{}, {3, 2});
+  real v0 = 0;
+  for (real v : mg.level(0).blocks[0].geo.vol) v0 += v;
+  for (int l = 1; l < 3; ++l) {
+    real v = 0;
+    for (real x : mg.level(l).blocks[0].geo.vol) v += x;
+    EXPECT_NEAR(v, v0, 1e-12 * v0);
+    EXPECT_LT(max_closure_error(mg.level(l).blocks[0].geo), 1e-13);
+  }
+}
+
+TEST(Multigrid, RestrictionConservesSums) {
+  Grid g = bump_channel(32, 16, 0.1);
+  const FlowParams fp = channel_params();
+  Multigrid mg(g, "bump", fp, RkParams{}, {2, 2});
+  FlowBlock& f = mg.level(0).blocks[0];
+  const Layout& F = f.lay();
+  for (int j = 0; j < F.n.j; ++j)
+    for (int i = 0; i < F.n.i; ++i)
+      for (int q = 0; q < NVAR; ++q) f.W.c[q][F.idx(i, j, 0)] = 1 + 0.01 * i * (q + 1) + 0.003 * j * j;
+  mg.restrict_solution(0);
+  const FlowBlock& c = mg.level(1).blocks[0];
+  const Layout& C = c.lay();
+  for (int q = 0; q < NVAR; ++q) {
+    real sf = 0, sc = 0;
+    for (int j = 0; j < F.n.j; ++j)
+      for (int i = 0; i < F.n.i; ++i) sf += f.geo.vol[F.idx(i, j, 0)] * f.W.c[q][F.idx(i, j, 0)];
+    for (int j = 0; j < C.n.j; ++j)
+      for (int i = 0; i < C.n.i; ++i) sc += c.geo.vol[C.idx(i, j, 0)] * c.W.c[q][C.idx(i, j, 0)];
+    EXPECT_NEAR(sc, sf, 1e-13 * std::abs(sf));
+  }
+}
+
+TEST(Multigrid, ProlongationExactForLinearFields) {
+  const Grid g = two_box_grid();
+  FlowParams fp;
+  fp.inf = freestream(0.5, 0, 0, fp.gas);
+  Multigrid mg(g, "boxes", fp, RkParams{}, {2, 2});
+  auto linear = [](Vec3 x, int q) { return 0.1 * (q + 1) + 0.3 * x.x - 0.2 * x.y + 0.05 * q * x.z; };
+  for (int b = 0; b < 2; ++b) {
+    FlowBlock& c = mg.level(1).blocks[b];
+    const Layout& C = c.lay();
+    for (int k = 0; k < C.n.k; ++k)
+      for (int j = 0; j < C.n.j; ++j)
+        for (int i = 0; i < C.n.i; ++i)
+          for (int q = 0; q < NVAR; ++q) {
+            c.Wstart.c[q][C.idx(i, j, k)] = 0;
+            c.W.c[q][C.idx(i, j, k)] = linear(c.geo.centre[c.interior_index(i, j, k)], q);
+          }
+    FlowBlock& f = mg.level(0).blocks[b];
+    for (auto& a : f.W.c) std::fill(a.begin(), a.end(), 0.0);
+  }
+  mg.prolongate_correction(0);
+  int checked = 0;
+  for (int b = 0; b < 2; ++b) {
+    const FlowBlock& f = mg.level(0).blocks[b];
+    const Layout& F = f.lay();
+    for (int k = 1; k < F.n.k - 1; ++k)
+      for (int j = 1; j < F.n.j - 1; ++j)
+        for (int i = 0; i < F.n.i; ++i) {
+          // Fine cells next to the far-field faces see a zero-gradient ghost; those next to the
+          // connection (i = 0 of b, i = n−1 of a) must be exact.
+          if ((b == 0 && i == 0) || (b == 1 && i == F.n.i - 1)) continue;
+          const Vec3 x = f.geo.centre[f.interior_index(i, j, k)];
+          for (int q = 0; q < NVAR; ++q) EXPECT_NEAR(f.W.c[q][F.idx(i, j, k)], linear(x, q), 1e-14);
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Multigrid, SameSolutionAsSingleGrid) {
+  const Grid g = bump_channel(32, 16);
+  const FlowParams fp = channel_params();
+  RkParams rk;
+  rk.cfl = 2.5;
+  SteadyParams sp;
+  sp.max_cycles = 6000;
+  sp.residual_drop = 10;
+  std::vector<Field> sol;
+  std::vector<int> cycles;
+  for (int levels : {1, 3}) {
+    Multigrid mg(g, "bump", fp, rk, {levels, 2});
+    const SteadyResult r =
+        run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+    EXPECT_TRUE(r.converged) << levels << " levels: " << r.drop << " orders in " << r.cycles;
+    sol.push_back(mg.fine().blocks[0].W);
+    cycles.push_back(r.cycles);
+    std::printf("levels %d: %d cycles, %.2f orders\n", levels, r.cycles, r.drop);
+  }
+  const Layout& L = Layout({32, 16, 1});
+  real worst = 0;
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 32; ++i)
+      for (int q = 0; q < NVAR; ++q)
+        worst = std::max(worst, std::abs(sol[0].c[q][L.idx(i, j, 0)] - sol[1].c[q][L.idx(i, j, 0)]));
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(cycles[1] * 3, cycles[0]) << "multigrid should converge much faster";
+}

@@ -1,0 +1,192 @@
+// The spatial operator on grids built here: free-stream preservation on a perturbed curvilinear
+// multi-block grid with connections, and one BC giving identical results on all six faces.
+#include <gtest/gtest.h>
+
+#include <array>
+
+#include "../support/grids.hpp"
+#include "solver/operator.hpp"
+
+using namespace sg;
+using namespace sg::testing;
+
+namespace {
+
+FlowParams params(DissipationParams::Kind kind, real alpha = 3.0) {
+  FlowParams fp;
+  fp.inf = freestream(0.7, alpha, 2.0, fp.gas);
+  fp.diss.kind = kind;
+  return fp;
+}
+
+void evaluate(Level& lv, const FlowParams& fp) {
+  fill_ghosts(lv, fp);
+  spectral_radii(lv, fp);
+  residual(lv, fp, true, 1.0);
+}
+
+// Two curved, randomly perturbed blocks: block 0 covers s in [0, ½], block 1 s in [½, 1],
+// joined by a connection on the shared face (both sides), far field elsewhere.
+Grid two_block_grid() {
+  Grid g;
+  const Index3 n{8, 7, 6};
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "left"));
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "right"));
+  perturb(g.blocks[0], 0.2, 11);
+  perturb(g.blocks[1], 0.2, 12);
+  for (int b = 0; b < 2; ++b)
+    for (int s = 0; s < 6; ++s)
+      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
+        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "farfield"});
+  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax),
+                           whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "cut"});
+  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin),
+                           whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "cut"});
+  return g;
+}
+
+}  // namespace
+
+TEST(Operator, FreeStreamPreservedOnPerturbedMultiBlockGrid) {
+  const Grid g = two_block_grid();
+  for (auto kind : {DissipationParams::Kind::Scalar, DissipationParams::Kind::Matrix}) {
+    const FlowParams fp = params(kind);
+    Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+    for (const auto& b : lv.blocks) EXPECT_LT(max_closure_error(b.geo), 1e-13);
+    evaluate(lv, fp);
+    real worst = 0;
+    for (const auto& b : lv.blocks) {
+      const Layout& L = b.lay();
+      for (int k = 0; k < L.n.k; ++k)
+        for (int j = 0; j < L.n.j; ++j)
+          for (int i = 0; i < L.n.i; ++i) {
+            const long c = L.idx(i, j, k);
+            for (int q = 0; q < NVAR; ++q)
+              worst = std::max(worst, std::abs(b.Rc.c[q][c] - b.Rd.c[q][c]) / b.geo.vol[c]);
+          }
+    }
+    EXPECT_LE(worst, 1e-12);
+  }
+}
+
+TEST(Operator, ConnectionGhostsCopyNeighbourCells) {
+  const Grid g = two_block_grid();
+  const FlowParams fp = params(DissipationParams::Kind::Matrix);
+  Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+  // A state that differs per cell: ρ = 1 + flat index / 1e4 of the owning block.
+  for (int b = 0; b < 2; ++b) {
+    const Layout& L = lv.blocks[b].lay();
+    for (int k = 0; k < L.n.k; ++k)
+      for (int j = 0; j < L.n.j; ++j)
+        for (int i = 0; i < L.n.i; ++i) lv.blocks[b].W.c[0][L.idx(i, j, k)] = 1 + b + 1e-3 * i + 1e-5 * j;
+  }
+  fill_ghosts(lv, fp);
+  const Layout& L = lv.blocks[0].lay();
+  // Ghost (nA + g − 1) of block 0 is cell g − 1 of block 1.
+  for (int g2 = 0; g2 < NG; ++g2)
+    EXPECT_EQ(lv.blocks[0].W.c[0][L.idx(L.n.i + g2, 3, 2)], lv.blocks[1].W.c[0][L.idx(g2, 3, 2)]);
+  EXPECT_EQ(lv.blocks[1].W.c[0][L.idx(-1, 4, 1)], lv.blocks[0].W.c[0][L.idx(L.n.i - 1, 4, 1)]);
+  EXPECT_EQ(lv.blocks[1].W.c[0][L.idx(-2, 4, 1)], lv.blocks[0].W.c[0][L.idx(L.n.i - 2, 4, 1)]);
+}
+
+namespace {
+
+// A proper rotation of index space: new direction perm[e] with sign sgn[e] for old direction e.
+struct IndexRotation {
+  std::array<int, 3> perm, sgn;
+};
+
+std::vector<IndexRotation> proper_rotations() {
+  std::vector<IndexRotation> r;
+  const int perms[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+  for (int p = 0; p < 6; ++p)
+    for (int s = 0; s < 8; ++s) {
+      IndexRotation q;
+      for (int e = 0; e < 3; ++e) {
+        q.perm[e] = perms[p][e];
+        q.sgn[e] = (s >> e) & 1 ? -1 : 1;
+      }
+      const int parity = p < 3 ? 1 : -1;
+      if (parity * q.sgn[0] * q.sgn[1] * q.sgn[2] == 1) r.push_back(q);
+    }
+  return r;
+}
+
+Index3 rotate_index(const IndexRotation& q, Index3 old, Index3 count) {
+  Index3 n;
+  for (int e = 0; e < 3; ++e) n[q.perm[e]] = q.sgn[e] > 0 ? old[e] : count[e] - 1 - old[e];
+  return n;
+}
+
+Block rotate_block(const Block& b, const IndexRotation& q) {
+  Block r;
+  r.name = b.name;
+  for (int e = 0; e < 3; ++e) r.cells[q.perm[e]] = b.cells[e];
+  r.nodes.resize(b.nodes.size());
+  const Index3 nn = b.node_dims();
+  for (int k = 0; k < nn.k; ++k)
+    for (int j = 0; j < nn.j; ++j)
+      for (int i = 0; i < nn.i; ++i) {
+        const Index3 t = rotate_index(q, {i, j, k}, nn);
+        r.node(t.i, t.j, t.k) = b.node(i, j, k);
+      }
+  return r;
+}
+
+Side rotate_side(const IndexRotation& q, Side s) {
+  const int e = side_dir(s);
+  return make_side(q.perm[e], side_high(s) != (q.sgn[e] < 0));
+}
+
+State smooth_state(Vec3 x, const Gas& gas) {
+  Primitive p;
+  p.rho = 1 + 0.1 * std::sin(2 * x.x + x.y);
+  p.q = {0.6 + 0.1 * x.y, 0.1 * std::cos(3 * x.z), -0.05 + 0.1 * x.x * x.y};
+  p.p = 0.7 + 0.05 * std::cos(x.x + 2 * x.z);
+  return to_conservative(p, gas);
+}
+
+}  // namespace
+
+TEST(Operator, BoundaryConditionIdenticalOnAllSixFaces) {
+  Block base = mapped_block({6, 5, 4}, curved_map, "b");
+  perturb(base, 0.15, 7);
+  const auto rots = proper_rotations();
+  ASSERT_EQ(rots.size(), 24u);
+  for (BcType wall : {BcType::Wall, BcType::Farfield}) {
+    const FlowParams fp = params(DissipationParams::Kind::Matrix);
+    std::vector<std::vector<State>> results;  // per face the residual of every original cell
+    std::array<bool, 6> seen{};
+    for (const auto& q : rots) {
+      const Side target = rotate_side(q, Side::JMin);
+      if (seen[int(target)]) continue;
+      seen[int(target)] = true;
+      Grid g;
+      g.blocks.push_back(rotate_block(base, q));
+      for (int s = 0; s < 6; ++s)
+        g.patches.push_back({0, whole_face(g.blocks[0], Side(s)),
+                             Side(s) == target ? wall : BcType::Farfield, "p"});
+      Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+      FlowBlock& b = lv.blocks[0];
+      const Layout& L = b.lay();
+      for (int k = 0; k < L.n.k; ++k)
+        for (int j = 0; j < L.n.j; ++j)
+          for (int i = 0; i < L.n.i; ++i)
+            b.W.set(L.idx(i, j, k), smooth_state(b.geo.centre[b.interior_index(i, j, k)], fp.gas));
+      evaluate(lv, fp);
+      std::vector<State> r;
+      for (int k = 0; k < base.cells.k; ++k)
+        for (int j = 0; j < base.cells.j; ++j)
+          for (int i = 0; i < base.cells.i; ++i) {
+            const long c = L.idx(rotate_index(q, {i, j, k}, base.cells));
+            r.push_back(b.Rc.at(c) - b.Rd.at(c));
+          }
+      results.push_back(r);
+    }
+    ASSERT_EQ(results.size(), 6u);
+    for (std::size_t f = 1; f < 6; ++f)
+      for (std::size_t c = 0; c < results[0].size(); ++c)
+        for (int q = 0; q < NVAR; ++q)
+          EXPECT_NEAR(results[f][c][q], results[0][c][q], 1e-13) << "face " << f << " cell " << c;
+  }
+}
