@@ -61,6 +61,12 @@ struct Grid {
 // Face range covering the whole face `s` of block b.
 FaceRange whole_face(const Block& b, Side s);
 
+// Node of block_b that coincides with node `a` of block_a: b_begin + T·(a − a_begin).
+Index3 map_node(const Connection& c, Index3 a);
+
+// The same interface seen from block_b (range_a ascending, inverse transform, same name).
+Connection reverse_connection(const Connection& c);
+
 // Finds 1-to-1 connections between coincident faces (or face segments along one tangential
 // direction, as a C-grid wake cut) by matching node coordinates within `tol`. Adds both sides.
 void find_connections(Grid& g, real tol = 1e-9);

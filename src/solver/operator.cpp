@@ -30,6 +30,7 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
     FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
     const int d = side_dir(v.side);
+    if (!b.geo.active[d]) continue;  // no flux crosses an inactive direction: ghosts unused
     // The BC kind is resolved here, once per patch; the inner loops are plain.
     auto inward_normal = [&](int l, int m) {
       const Vec3 S = b.geo.face(d, v.face(l, m));
@@ -99,6 +100,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
   for (const auto& bf : lv.boundaries) {
     FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
+    if (!b.geo.active[side_dir(v.side)]) continue;
     each_face_cell(v, [&](int l, int m) {
       for (int d = 0; d < 3; ++d)
         for (int g = 1; g <= NG; ++g) {

@@ -19,44 +19,68 @@ void local_time_step(Level& lv, const RkParams& rk) {
 
 namespace {
 
-// Smooths R along direction d of block b by the Thomas algorithm, one line at a time.
+// ε_d of one cell: max(0, ¼[(CFL/CFL* · λ_d/(λ_d + ψ Σ_{e≠d} λ_e))² − 1]).
+inline real smoothing_coefficient(const FlowBlock& b, int d, long c, const RkParams& rk) {
+  const real ld = b.lam[d][c], lo = b.lam[(d + 1) % 3][c] + b.lam[(d + 2) % 3][c];
+  const real r = (rk.cfl / rk.cfl_star) * ld / (ld + rk.psi * lo);
+  return std::max(real(0), 0.25 * (r * r - 1));
+}
+
+// Smooths R along direction d of block b by the Thomas algorithm. Rows:
+// −ε_i x_{i−1} + (1 + 2ε_i) x_i − ε_i x_{i+1} = R_i, with x_{−1} = x_0 and x_n = x_{n−1} (zero
+// gradient) at the ends. The lines are solved in batches of `width` neighbouring lines along i
+// (all i for d = j or k, one line for d = i) so that the inner loops run over contiguous memory.
 void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
   const Layout& L = b.lay();
-  const int t1 = (d + 1) % 3, t2 = (d + 2) % 3, n = L.n[d];
+  const int n = L.n[d];
   const long s = L.stride(d);
-  const real ratio = rk.cfl / rk.cfl_star;
-  par::for_lines(L.n[t1] * L.n[t2], [&](int line) {
-    thread_local std::vector<real> eps, cp, inv;  // scratch, allocated once per thread
-    eps.resize(n);
-    cp.resize(n);
-    inv.resize(n);
+  const int width = d == 0 ? 1 : L.n.i;                    // lines per batch, contiguous in i
+  const int o1 = d == 0 ? 1 : (d == 1 ? 2 : 1);             // the remaining directions
+  const int batches = d == 0 ? L.n.j * L.n.k : L.n[o1];
+  par::for_lines(batches, [&](int bt) {
+    thread_local std::vector<real> cp, inv, eps;  // scratch, allocated once per thread
+    cp.resize(std::size_t(n) * width);
+    inv.resize(cp.size());
+    eps.resize(cp.size());
     Index3 c0{0, 0, 0};
-    c0[t1] = line % L.n[t1];
-    c0[t2] = line / L.n[t1];
+    if (d == 0) c0 = {0, bt % L.n.j, bt / L.n.j};
+    else c0[o1] = bt;
     const long start = L.idx(c0);
-    for (int i = 0; i < n; ++i) {
-      const long c = start + i * s;
-      const real ld = b.lam[d][c], lo = b.lam[t1][c] + b.lam[t2][c];
-      const real r = ratio * ld / (ld + rk.psi * lo);
-      eps[i] = std::max(real(0), 0.25 * (r * r - 1));
+    // Forward elimination of the shared matrix.
+    for (int i = 0; i < n; ++i)
+      for (int w = 0; w < width; ++w) eps[i * width + w] = smoothing_coefficient(b, d, start + i * s + w, rk);
+    for (int w = 0; w < width; ++w) {
+      const real e0 = eps[w];
+      const real denom = 1 + (n > 1 ? e0 : 0);
+      inv[w] = 1 / denom;
+      cp[w] = n > 1 ? -e0 / denom : 0;
     }
-    // Tridiagonal rows: −ε_i x_{i−1} + (1 + 2ε_i) x_i − ε_i x_{i+1} = R_i, with x_{−1} = x_0 and
-    // x_n = x_{n−1} (zero gradient) at the ends. Forward elimination once, then five right sides.
-    std::vector<real>& e = eps;
-    auto diag = [&](int i) { return 1 + (i > 0 ? e[i] : 0) + (i < n - 1 ? e[i] : 0); };
-    real denom = diag(0);
-    cp[0] = n > 1 ? -e[0] / denom : 0;
-    inv[0] = 1 / denom;
-    for (int i = 1; i < n; ++i) {
-      denom = diag(i) + e[i] * cp[i - 1];
-      inv[i] = 1 / denom;
-      cp[i] = i < n - 1 ? -e[i] / denom : 0;
-    }
+    for (int i = 1; i < n; ++i)
+      for (int w = 0; w < width; ++w) {
+        const std::size_t a = std::size_t(i) * width + w;
+        const real e = eps[a];
+        const real denom = 1 + e + (i < n - 1 ? e : 0) + e * cp[a - width];
+        inv[a] = 1 / denom;
+        cp[a] = i < n - 1 ? -e / denom : 0;
+      }
+    // Five right-hand sides.
     for (int q = 0; q < NVAR; ++q) {
       real* R = b.R.c[q].data() + start;
-      R[0] *= inv[0];
-      for (int i = 1; i < n; ++i) R[i * s] = (R[i * s] + e[i] * R[(i - 1) * s]) * inv[i];
-      for (int i = n - 2; i >= 0; --i) R[i * s] -= cp[i] * R[(i + 1) * s];
+      for (int w = 0; w < width; ++w) R[w] *= inv[w];
+      for (int i = 1; i < n; ++i) {
+        real* r = R + i * s;
+        const real* rm = r - s;
+        const std::size_t a = std::size_t(i) * width;
+#pragma omp simd
+        for (int w = 0; w < width; ++w) r[w] = (r[w] + eps[a + w] * rm[w]) * inv[a + w];
+      }
+      for (int i = n - 2; i >= 0; --i) {
+        real* r = R + i * s;
+        const real* rp = r + s;
+        const std::size_t a = std::size_t(i) * width;
+#pragma omp simd
+        for (int w = 0; w < width; ++w) r[w] -= cp[a + w] * rp[w];
+      }
     }
   });
 }
