@@ -98,11 +98,17 @@ void check_writable(const std::string& path, const Grid& g, const std::vector<Ce
                   "no '/', unique)",
                   path, b + 1, name);
   }
-  for (const auto& p : g.patches)
+  for (const auto& p : g.patches) {
     if (!p.name.empty() && !valid_name(p.name))
       input_error("{}: patch name '{}' cannot be a CGNS family name (expected 1-32 characters, "
                   "no '/')",
                   path, p.name);
+    // Families and zones are children of the same base node.
+    if (zones.count(p.name))
+      input_error("{}: patch name '{}' is also a block name; CGNS keeps families and zones in one "
+                  "namespace, expected distinct names",
+                  path, p.name);
+  }
   for (const auto& f : fields) {
     if (!valid_name(f.name))
       input_error("{}: field name '{}' is not a valid CGNS name", path, f.name);

@@ -1,5 +1,7 @@
 #include "io/config.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -41,10 +43,16 @@ class Section {
   }
   template <class T>
   void read(const char* key, T& out, T lo, T hi) {
-    read(key, out);
-    if (!(out >= lo && out <= hi))
-      input_error("{}: {}.{} = {} is out of range; expected a value in [{}, {}]", file_, name_, key,
-                  out, lo, hi);
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      // Checked as read, before narrowing: 2^32 + 8 must not pass as 8.
+      std::int64_t v = out;
+      read(key, v);
+      check_range(key, v, std::int64_t(lo), std::int64_t(hi));
+      out = T(v);
+    } else {
+      read(key, out);
+      check_range(key, out, lo, hi);
+    }
   }
   void read_choice(const char* key, std::string& out, std::initializer_list<const char*> allowed) {
     read(key, out);
@@ -52,8 +60,8 @@ class Section {
       if (out == a) return;
     std::string list;
     for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + '"' + a + '"';
-    input_error("{}: {}.{} = \"{}\" is not allowed; expected one of {}", file_, name_, key, out,
-                list);
+    input_error("{}: {} = \"{}\" is not allowed; expected one of {}", file_, qualified(key),
+                one_line(out), list);
   }
   void read_vec3(const char* key, Vec3& out) {
     used_.insert(key);
@@ -61,7 +69,7 @@ class Section {
     const toml::node* n = t_->get(key);
     if (!n) return;
     const toml::array* a = n->as_array();
-    if (!a || a->size() != 3 || !a->is_homogeneous(toml::node_type::none) ||
+    if (!a || a->size() != 3 ||
         !std::all_of(a->begin(), a->end(), [](const toml::node& e) { return e.is_number(); }))
       fail(key, "an array of three numbers", *n);
     for (int d = 0; d < 3; ++d) out[d] = *(*a)[d].value<double>();
@@ -75,17 +83,37 @@ class Section {
       if (used_.count(std::string(k.str()))) continue;
       std::string known;
       for (const auto& u : used_) known += (known.empty() ? "" : ", ") + u;
-      input_error("{}: unknown key '{}.{}' (known keys in [{}]: {})", file_, name_, k.str(), name_,
-                  known);
+      if (name_.empty())
+        input_error("{}: unknown section [{}] (known top-level names: {})", file_,
+                    one_line(std::string(k.str())), known);
+      input_error("{}: unknown key '{}' (known keys in [{}]: {})", file_,
+                  qualified(one_line(std::string(k.str())).c_str()), name_, known);
     }
   }
 
  private:
+  // "section.key", or "key" at the top level.
+  std::string qualified(const char* key) const {
+    return name_.empty() ? std::string(key) : name_ + "." + key;
+  }
+  // A value as shown in a message: on one line and at most 60 characters.
+  static std::string one_line(std::string s) {
+    for (char& c : s)
+      if (c == '\n' || c == '\r') c = ' ';
+    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    return s;
+  }
+  template <class T>
+  void check_range(const char* key, T v, T lo, T hi) const {
+    if (!(v >= lo && v <= hi))
+      input_error("{}: {} = {} is out of range; expected a value in [{}, {}]", file_,
+                  qualified(key), v, lo, hi);
+  }
   [[noreturn]] void fail(const char* key, const char* expected, const toml::node& n) const {
     std::ostringstream os;
     n.visit([&](const auto& v) { os << v; });
-    input_error("{}: {}.{} = {} has the wrong type; expected {}", file_, name_, key, os.str(),
-                expected);
+    input_error("{}: {} = {} has the wrong type; expected {}", file_, qualified(key),
+                one_line(os.str()), expected);
   }
   const toml::table* t_;
   std::string name_, file_;
@@ -119,6 +147,14 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
   t->insert_or_assign(path.substr(dot + 1), *parsed.get("v"));
 }
 
+constexpr const char* kSections[] = {"grid",      "flow",      "numerics", "solver",
+                                     "multigrid", "reference", "output"};
+
+bool is_section(const std::string& name) {
+  return std::any_of(std::begin(kSections), std::end(kSections),
+                     [&](const char* s) { return name == s; });
+}
+
 const toml::table* sub(const toml::table& root, const char* name, const std::string& file) {
   const toml::node* n = root.get(name);
   if (!n) return nullptr;
@@ -144,9 +180,14 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
     const toml::array* arr = s.table()->get("bc")->as_array();
     if (!arr || !arr->is_array_of_tables())
       input_error("{}: grid.bc must be an array of tables [[grid.bc]]", file);
-    for (const auto& e : *arr) {
+    for (std::size_t n = 0; n < arr->size(); ++n) {
       BcSpec b;
-      Section bs(e.as_table(), "grid.bc", file);
+      Section bs((*arr)[n].as_table(), fmt::format("grid.bc[{}]", n + 1), file);
+      for (const char* required : {"face", "type"})
+        if (!bs.has(required))
+          input_error("{}: [[grid.bc]] entry {} has no '{}' (expected face, type and optionally "
+                      "block, name)",
+                      file, n + 1, required);
       bs.read("block", b.block, 1, 1 << 20);
       bs.read_choice("face", b.face, {"imin", "imax", "jmin", "jmax", "kmin", "kmax"});
       bs.read_choice("type", b.type, {"wall", "farfield", "symmetry"});
@@ -180,13 +221,13 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
   c.file = source;
   {
     Section s(&root, "", source);
-    for (const char* k : {"grid", "flow", "numerics", "solver", "multigrid", "reference", "output"})
-      s.mark(k);
+    for (const char* k : kSections) s.mark(k);
     s.read("name", c.name);
     for (const auto& [k, v] : root)
-      if (std::string(k.str()) != "name" && !v.is_table())
-        input_error("{}: unknown top-level key '{}' (expected sections grid, flow, numerics, "
-                    "solver, multigrid, reference, output)", source, k.str());
+      if (std::string(k.str()) != "name" && !v.is_table() && !is_section(std::string(k.str())))
+        input_error("{}: unknown top-level key '{}' (expected name or the sections grid, flow, "
+                    "numerics, solver, multigrid, reference, output)",
+                    source, k.str());
     s.finish();
   }
   read_grid(root, c.grid, source);
@@ -200,7 +241,8 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
   }
   {
     Section s(sub(root, "numerics", source), "numerics", source);
-    std::string kind = "matrix";
+    std::string kind =
+        c.dissipation.kind == DissipationParams::Kind::Matrix ? "matrix" : "scalar";
     s.read_choice("dissipation", kind, {"matrix", "scalar"});
     c.dissipation.kind =
         kind == "matrix" ? DissipationParams::Kind::Matrix : DissipationParams::Kind::Scalar;

@@ -1,6 +1,7 @@
 #include "mesh/grid.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -85,6 +86,19 @@ std::string str(const FaceRange& r) {
 }
 std::string str(const std::array<int, 3>& t) {
   return fmt::format("[{},{},{}]", t[0], t[1], t[2]);
+}
+
+// The first node of b with a NaN or infinite coordinate, described; empty if there is none.
+// Such a node would reach the float-to-integer bucket keys of the connection search.
+std::string non_finite_node(const Block& b) {
+  for (int k = 0; k <= b.cells.k; ++k)
+    for (int j = 0; j <= b.cells.j; ++j)
+      for (int i = 0; i <= b.cells.i; ++i)
+        for (int d = 0; d < 3; ++d)
+          if (const real x = b.node(i, j, k)[d]; !std::isfinite(x))
+            return fmt::format("node {} has {} = {}, expected a finite coordinate",
+                               str(Index3{i, j, k}), "xyz"[d], x);
+  return {};
 }
 
 // Sign of the normal entry of a transform: stepping out of face sa of A must step into face sb
@@ -467,6 +481,9 @@ Connection reverse_connection(const Connection& c) {
 }
 
 void find_connections(Grid& g, real tol) {
+  for (const auto& b : g.blocks)
+    if (const std::string bad = non_finite_node(b); !bad.empty())
+      input_error("find_connections: block '{}': {}", b.name, bad);
   const std::vector<FaceView> faces = all_faces(g);
   const auto claimed = claimed_cells(g, faces);
   const NodeIndex index = index_free_nodes(g, faces, claimed, tol);
@@ -512,6 +529,8 @@ struct Validator {
       if (b.nodes.size() != n)
         input_error("{}: block '{}': {} nodes stored, expected {}", source, b.name, b.nodes.size(),
                     n);
+      if (const std::string bad = non_finite_node(b); !bad.empty())
+        input_error("{}: block '{}': {}", source, b.name, bad);
     }
   }
 

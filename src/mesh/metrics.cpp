@@ -24,13 +24,16 @@ Vec3 face_area(const Block& b, int d, Index3 n0, Vec3* centre) {
 
 }  // namespace
 
-BlockGeometry compute_geometry(const Block& b, const std::string& source) {
+BlockGeometry compute_geometry(const Block& b, const std::string& source,
+                               std::array<bool, 3> active) {
   BlockGeometry g;
-  g.lay = Layout(b.cells);
+  g.lay = Layout(b.cells, active);
+  g.active = active;
   const Layout& L = g.lay;
   for (int d = 0; d < 3; ++d)
-    for (int c = 0; c < 3; ++c) g.S[d][c].assign(L.size, 0.0);
+    for (int c = 0; c < 3 && active[d]; ++c) g.S[d][c].assign(L.size, 0.0);
   for (int d = 0; d < 3; ++d) {
+    if (!active[d]) continue;
     par::for_each(L.faces(d), [&](int i, int j, int k) {
       const Vec3 s = face_area(b, d, {i, j, k}, nullptr);
       const long f = L.idx(i, j, k);
@@ -86,11 +89,12 @@ real max_closure_error(const BlockGeometry& g) {
         Vec3 sum{};
         real scale = 0;
         for (int d = 0; d < 3; ++d) {
+          if (!g.active[d]) continue;  // an extruded slab: its two faces are equal and opposite
           const Vec3 lo = g.face(d, c), hi = g.face(d, c + L.stride(d));
           sum += hi - lo;
           scale += norm(lo) + norm(hi);
         }
-        worst = std::max(worst, norm(sum) / (scale / 6));
+        worst = std::max(worst, norm(sum) / (scale / 6));  // relative to the mean face area
       }
   return worst;
 }

@@ -14,7 +14,7 @@ namespace sg {
 
 struct BlockGeometry {
   Layout lay;
-  std::array<std::array<std::vector<real>, 3>, 3> S;  // S[d][component], face arrays
+  std::array<std::array<std::vector<real>, 3>, 3> S;  // S[d][component], active d only
   std::vector<real> vol;                               // cell volumes (layout; 0 in ghosts)
   std::vector<Vec3> centre;                            // cell centres (interior cells)
   std::array<bool, 3> active{true, true, true};        // false: one cell between two symmetry planes
@@ -22,9 +22,10 @@ struct BlockGeometry {
   Vec3 face(int d, long f) const { return {S[d][0][f], S[d][1][f], S[d][2][f]}; }
 };
 
-// Computes the geometry of block `b`. Throws InputError naming `source`, the block and the first
-// cell whose volume is not positive.
-BlockGeometry compute_geometry(const Block& b, const std::string& source);
+// Computes the geometry of block `b` (face arrays for the active directions only). Throws
+// InputError naming `source`, the block and the first cell whose volume is not positive.
+BlockGeometry compute_geometry(const Block& b, const std::string& source,
+                               std::array<bool, 3> active = {true, true, true});
 
 // Sum of |Σ_faces S| over the cells of a block relative to the mean face area: a closure check.
 real max_closure_error(const BlockGeometry& g);

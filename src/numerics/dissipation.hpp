@@ -15,7 +15,7 @@ namespace sg {
 
 struct DissipationParams {
   enum class Kind { Scalar, Matrix };
-  Kind kind = Kind::Matrix;
+  Kind kind = Kind::Scalar;  // converges fastest with multigrid; matrix is sharper at shocks
   real k2 = 0.5;         // shock-switch coefficient
   real k4 = 1.0 / 32;    // background fourth-difference coefficient
   real sigma = 2.0 / 3;  // directional scaling exponent: φ_d = 1 + Σ_e (λ_e/λ_d)^σ

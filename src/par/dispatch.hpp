@@ -36,7 +36,7 @@ void for_each(const Box& b, F&& f) {
 // Calls f(line_index) for n independent lines (e.g. tridiagonal solves).
 template <class F>
 void for_lines(int n, F&& f) {
-#pragma omp parallel for schedule(static) if (n > 8)
+#pragma omp parallel for schedule(static) if (n > 1)
   for (int l = 0; l < n; ++l) f(l);
 }
 

@@ -94,18 +94,6 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
     }
     lv.cells += long(b.geo.lay.n.i) * b.geo.lay.n.j * b.geo.lay.n.k;
   }
-  // A direction is inactive when the block is one cell thick between two symmetry planes (a 2D
-  // slab): no flux crosses it and it takes no part in the time step or the dissipation scaling.
-  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
-    FlowBlock& b = lv.blocks[ib];
-    for (int d = 0; d < 3; ++d) {
-      bool sym[2] = {false, false};
-      for (const auto& p : patches)
-        if (p.block == int(ib) && p.type == BcType::Symmetry && p.range.begin[d] == p.range.end[d])
-          sym[p.range.begin[d] != 0] = true;
-      b.geo.active[d] = !(b.lay().n[d] == 1 && sym[0] && sym[1]);
-    }
-  }
   for (const auto& p : patches) {
     const Layout& L = lv.blocks[p.block].lay();
     Side side = Side::IMin;
@@ -123,10 +111,23 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
   return lv;
 }
 
+std::array<bool, 3> active_directions(const Grid& grid, int ib) {
+  std::array<bool, 3> active{};
+  for (int d = 0; d < 3; ++d) {
+    bool sym[2] = {false, false};
+    for (const auto& p : grid.patches)
+      if (p.block == ib && p.type == BcType::Symmetry && p.range.begin[d] == p.range.end[d])
+        sym[p.range.begin[d] != 0] = true;
+    active[d] = !(grid.blocks[ib].cells[d] == 1 && sym[0] && sym[1]);
+  }
+  return active;
+}
+
 Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
                       const Gas& gas) {
   std::vector<BlockGeometry> geos;
-  for (const auto& b : grid.blocks) geos.push_back(compute_geometry(b, source));
+  for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib)
+    geos.push_back(compute_geometry(grid.blocks[ib], source, active_directions(grid, int(ib))));
   Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas);
   for (auto& bf : lv.boundaries) {
     const FaceView& v = bf.view;

@@ -75,6 +75,10 @@ struct Level {
 Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatch>& patches,
                  const std::vector<Connection>& conns, const Primitive& init, const Gas& gas);
 
+// A direction is inactive when the block is one cell thick between two symmetry planes (a 2D
+// slab): no flux crosses it and it takes no part in the time step or the dissipation scaling.
+std::array<bool, 3> active_directions(const Grid& grid, int block);
+
 // The fine level of a grid.
 Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
                       const Gas& gas);

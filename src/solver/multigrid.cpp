@@ -85,16 +85,17 @@ BlockGeometry agglomerate(const BlockGeometry& f) {
     r[d] = f.active[d] && f.lay.n[d] > 1 ? 2 : 1;
     n[d] = f.lay.n[d] / r[d];
   }
-  c.lay = Layout(n);
+  c.lay = Layout(n, f.active);
   c.active = f.active;
   const Layout& L = c.lay;
   const Layout& F = f.lay;
   for (int d = 0; d < 3; ++d)
-    for (int q = 0; q < 3; ++q) c.S[d][q].assign(L.size, 0.0);
+    for (int q = 0; q < 3 && f.active[d]; ++q) c.S[d][q].assign(L.size, 0.0);
   c.vol.assign(L.size, 0.0);
   c.centre.assign(std::size_t(n.i) * n.j * n.k, Vec3{});
   // Faces: a coarse face is the sum of the fine faces it covers, so closure is inherited.
   for (int d = 0; d < 3; ++d) {
+    if (!f.active[d]) continue;
     const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
     par::for_each(L.faces(d), [&](int i, int j, int k) {
       const Index3 C{i, j, k};
@@ -257,6 +258,7 @@ void Multigrid::prolongate_correction(int l) {
   for (const auto& bf : c.boundaries) {
     FlowBlock& b = c.blocks[bf.view.block];
     const FaceView& v = bf.view;
+    if (!b.geo.active[side_dir(v.side)]) continue;
     for (int m = 0; m < v.nm; ++m)
       for (int l2 = 0; l2 < v.nl; ++l2)
         for (int q = 0; q < NVAR; ++q)

@@ -80,8 +80,11 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
       const Primitive pr = to_primitive(b.W.at(c), fp.gas);
       real lam[3];
       for (int d = 0; d < 3; ++d) {
-        const Vec3 s = 0.5 * (b.geo.face(d, c) + b.geo.face(d, c + L.stride(d)));
-        lam[d] = b.geo.active[d] ? spectral_radius(pr, s, fp.gas) : 0.0;
+        lam[d] = 0;
+        if (b.geo.active[d]) {
+          const Vec3 s = 0.5 * (b.geo.face(d, c) + b.geo.face(d, c + L.stride(d)));
+          lam[d] = spectral_radius(pr, s, fp.gas);
+        }
         b.lam[d][c] = lam[d];
       }
       // Martinelli's scaling: φ_d = 1 + Σ_{e≠d} (λ_e/λ_d)^σ, so that the dissipation of a

@@ -28,27 +28,32 @@ inline real smoothing_coefficient(const FlowBlock& b, int d, long c, const RkPar
 
 // Smooths R along direction d of block b by the Thomas algorithm. Rows:
 // −ε_i x_{i−1} + (1 + 2ε_i) x_i − ε_i x_{i+1} = R_i, with x_{−1} = x_0 and x_n = x_{n−1} (zero
-// gradient) at the ends. The lines are solved in batches of `width` neighbouring lines along i
-// (all i for d = j or k, one line for d = i) so that the inner loops run over contiguous memory.
+// gradient) at the ends. Lines are solved in batches of neighbouring lines (along i for d = j, k;
+// along j for d = i), so the inner loops run over independent recurrences instead of one serial
+// chain, and over contiguous memory where the layout allows.
 void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
   const Layout& L = b.lay();
   const int n = L.n[d];
   const long s = L.stride(d);
-  const int width = d == 0 ? 1 : L.n.i;                    // lines per batch, contiguous in i
-  const int o1 = d == 0 ? 1 : (d == 1 ? 2 : 1);             // the remaining directions
-  const int batches = d == 0 ? L.n.j * L.n.k : L.n[o1];
-  par::for_lines(batches, [&](int bt) {
+  const int bd = d == 0 ? 1 : 0;              // batch direction
+  const int od = 3 - d - bd;                  // the remaining direction
+  const int chunk = d == 0 ? 16 : 64;         // lines per batch
+  const int nchunks = (L.n[bd] + chunk - 1) / chunk;
+  const long ws = L.stride(bd);
+  par::for_lines(nchunks * L.n[od], [&](int bt) {
     thread_local std::vector<real> cp, inv, eps;  // scratch, allocated once per thread
+    Index3 c0{0, 0, 0};
+    c0[bd] = (bt % nchunks) * chunk;
+    c0[od] = bt / nchunks;
+    const int width = std::min(chunk, L.n[bd] - c0[bd]);
     cp.resize(std::size_t(n) * width);
     inv.resize(cp.size());
     eps.resize(cp.size());
-    Index3 c0{0, 0, 0};
-    if (d == 0) c0 = {0, bt % L.n.j, bt / L.n.j};
-    else c0[o1] = bt;
     const long start = L.idx(c0);
-    // Forward elimination of the shared matrix.
+    // Forward elimination of the matrix shared by the five components.
     for (int i = 0; i < n; ++i)
-      for (int w = 0; w < width; ++w) eps[i * width + w] = smoothing_coefficient(b, d, start + i * s + w, rk);
+      for (int w = 0; w < width; ++w)
+        eps[i * width + w] = smoothing_coefficient(b, d, start + i * s + w * ws, rk);
     for (int w = 0; w < width; ++w) {
       const real e0 = eps[w];
       const real denom = 1 + (n > 1 ? e0 : 0);
@@ -63,23 +68,20 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
         inv[a] = 1 / denom;
         cp[a] = i < n - 1 ? -e / denom : 0;
       }
-    // Five right-hand sides.
     for (int q = 0; q < NVAR; ++q) {
       real* R = b.R.c[q].data() + start;
-      for (int w = 0; w < width; ++w) R[w] *= inv[w];
+      for (int w = 0; w < width; ++w) R[w * ws] *= inv[w];
       for (int i = 1; i < n; ++i) {
         real* r = R + i * s;
-        const real* rm = r - s;
         const std::size_t a = std::size_t(i) * width;
 #pragma omp simd
-        for (int w = 0; w < width; ++w) r[w] = (r[w] + eps[a + w] * rm[w]) * inv[a + w];
+        for (int w = 0; w < width; ++w) r[w * ws] = (r[w * ws] + eps[a + w] * r[w * ws - s]) * inv[a + w];
       }
       for (int i = n - 2; i >= 0; --i) {
         real* r = R + i * s;
-        const real* rp = r + s;
         const std::size_t a = std::size_t(i) * width;
 #pragma omp simd
-        for (int w = 0; w < width; ++w) r[w] -= cp[a + w] * rp[w];
+        for (int w = 0; w < width; ++w) r[w * ws] -= cp[a + w] * r[w * ws + s];
       }
     }
   });

@@ -6,9 +6,9 @@
 namespace sg {
 
 struct RkParams {
-  real cfl = 3.0;
+  real cfl = 5.0;
   bool smoothing = true;   // implicit residual smoothing
-  real cfl_star = 2.0;     // CFL of the unsmoothed scheme used to size the smoothing
+  real cfl_star = 2.5;     // CFL of the unsmoothed scheme used to size the smoothing
   real psi = 0.25;         // weight of the other directions in the smoothing coefficient
 };
 

@@ -133,16 +133,17 @@ TEST(Multigrid, SameSolutionAsSingleGrid) {
   sp.residual_drop = 10;
   std::vector<Field> sol;
   std::vector<int> cycles;
+  Layout L;
   for (int levels : {1, 3}) {
     Multigrid mg(g, "bump", fp, rk, {levels, 2});
     const SteadyResult r =
         run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
     EXPECT_TRUE(r.converged) << levels << " levels: " << r.drop << " orders in " << r.cycles;
     sol.push_back(mg.fine().blocks[0].W);
+    L = mg.fine().blocks[0].lay();
     cycles.push_back(r.cycles);
     std::printf("levels %d: %d cycles, %.2f orders\n", levels, r.cycles, r.drop);
   }
-  const Layout& L = Layout({32, 16, 1});
   real worst = 0;
   for (int j = 0; j < 16; ++j)
     for (int i = 0; i < 32; ++i)
