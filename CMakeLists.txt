@@ -28,6 +28,23 @@ find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
+# Hardening builds (`make sanitize`, `make fuzz`): ASan + UBSan on every target, stopping at the
+# first UBSan report; the fuzz build also instruments the layer libraries for libFuzzer.
+option(STILLGRID_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(STILLGRID_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+if(STILLGRID_SANITIZE OR STILLGRID_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(STILLGRID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STILLGRID_FUZZ needs clang++ (configure with CC=clang CXX=clang++)")
+  endif()
+  # -Wno-pass-failed: `omp simd` loops that the sanitizer instrumentation keeps from vectorizing.
+  add_compile_options(-fsanitize=fuzzer-no-link -Wno-pass-failed)
+endif()
+
 # One static library per layer; each links only the layers below it (DESIGN.md §6), so an
 # upward include fails to link.
 function(sg_layer name)
@@ -52,7 +69,9 @@ sg_layer(sg_gridgen DIRS gridgen DEPS sg_mesh)
 sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})
 target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR})
 sg_layer(sg_solver DIRS flow numerics bc solver DEPS sg_mesh)
-sg_layer(sg_io DIRS io DEPS sg_solver sg_gridgen sg_gridio tomlplusplus::tomlplusplus
+sg_layer(sg_motion DIRS motion DEPS sg_mesh)
+sg_layer(sg_unsteady DIRS unsteady DEPS sg_solver sg_motion)
+sg_layer(sg_io DIRS io DEPS sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
 sg_layer(sg_app DIRS app DEPS sg_io CLI11::CLI11 benchmark::benchmark)
 
@@ -72,3 +91,7 @@ function(sg_test label file)
                        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 include(tests/tests.cmake)
+
+if(STILLGRID_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/bench.hpp"
 #include "app/run.hpp"
 #include "core/error.hpp"
 
@@ -16,9 +17,21 @@ int main(int argc, char** argv) {
   run->add_option("--output,-o", ro.output, "output directory (default results/<case>)");
   run->add_flag("--quiet,-q", ro.quiet, "no monitor output");
 
+  sg::app::BenchOptions bo;
+  auto* bench = app.add_subcommand(
+      "bench", "measure bandwidth and the residual, RK-stage and W-cycle cost per cell");
+  bench->add_option("--json", bo.json, "also write the figures to this JSON file");
+  bench->add_option("--cells", bo.cells, "cells per direction of the test block (100; 64 with --kernels)");
+  bench->add_flag("--kernels", bo.kernels, "Google Benchmark kernel suite; other arguments go to it");
+  bench->allow_extras();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return sg::app::run_case(ro);
+    if (*bench) {
+      bo.benchmark_args = bench->remaining();
+      return sg::app::run_bench(bo);
+    }
   } catch (const sg::InputError& e) {
     fmt::print(stderr, "stillgrid: error: {}\n", e.what());
     return 1;

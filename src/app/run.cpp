@@ -43,6 +43,90 @@ class Monitor {
 
 }  // namespace
 
+namespace {
+
+// Mean and amplitude (half the peak-to-peak) of a series over its last `n` entries.
+std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n,
+                                     real Forces::*coef) {
+  real lo = 1e300, hi = -1e300, sum = 0;
+  for (std::size_t k = st.size() - n; k < st.size(); ++k) {
+    const real v = st[k].forces.*coef;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    sum += v;
+  }
+  return {sum / n, 0.5 * (hi - lo)};
+}
+
+int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
+                 const ReferenceValues& ref, Multigrid& mg, const std::string& out, bool quiet,
+                 nlohmann::json& s) {
+  const PrescribedMotion motion = make_motion(c, fp);
+  const UnsteadyParams& up = c.time.params;
+  UnsteadySolver solver(mg, grid, fp, ref, motion, up);
+  if (!quiet)
+    fmt::print("unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
+               "at most {} inner cycles\n",
+               up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
+               c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods,
+               up.inner_cycles);
+  const int total = up.steps_per_period * up.periods;
+  UnsteadyResult r = solver.run([&](const StepRecord& st, const UnsteadyParams&) {
+    if (quiet) return;
+    if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
+    const real remain = st.seconds / st.step * (total - st.step);
+    fmt::print("step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
+               "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
+               st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner,
+               st.inner_drop, st.seconds, remain);
+    std::fflush(stdout);
+  });
+  std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
+  for (const auto& st : r.steps)
+    h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}\n", st.step,
+                     st.time, st.alpha_deg, st.plunge, st.forces.CL, st.forces.CD, st.forces.CM,
+                     st.inner, st.inner_drop, st.seconds);
+  write_file_atomic(out + "/history.csv", h);
+  const SurfaceHarmonics& hm = r.harmonics;
+  std::string cp = "x,y,z,nx,ny,Cp_mean,Cp_re,Cp_im\n";
+  for (std::size_t p = 0; p < hm.points.size(); ++p)
+    cp += fmt::format("{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f}\n",
+                      hm.points[p].x.x, hm.points[p].x.y, hm.points[p].x.z, hm.points[p].normal.x,
+                      hm.points[p].normal.y, hm.mean[p], hm.re[p], hm.im[p]);
+  write_file_atomic(out + "/cp_harmonics.csv", cp);
+  const int n = up.steps_per_period;
+  const auto [clm, cla] = mean_amplitude(r.steps, n, &Forces::CL);
+  const auto [cmm, cma] = mean_amplitude(r.steps, n, &Forces::CM);
+  // Periodicity: change of CL over one period, relative to the CL amplitude.
+  real worst = 0;
+  for (int k = int(r.steps.size()) - n; k < int(r.steps.size()); ++k)
+    if (k - n >= 0) worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
+  s["unsteady"] = true;
+  s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
+  s["periods"] = up.periods;
+  s["steps_per_period"] = up.steps_per_period;
+  s["dt"] = solver.dt();
+  s["reduced_frequency"] = c.motion.reduced_frequency;
+  s["CL_mean"] = clm;
+  s["CL_amplitude"] = cla;
+  s["CM_mean"] = cmm;
+  s["CM_amplitude"] = cma;
+  s["period_change_CL_over_amplitude"] = cla > 0 ? worst / cla : 0;
+  s["periodic"] = up.periods > 1 && cla > 0 && worst < 0.01 * cla;
+  s["unsteady_wall_seconds"] = r.seconds;
+  s["seconds_per_period"] = r.seconds / up.periods;
+  real inner = 0;
+  for (const auto& st : r.steps) inner += st.inner;
+  s["mean_inner_cycles"] = inner / r.steps.size();
+  if (!quiet)
+    fmt::print("unsteady: CL = {:.5f} ± {:.5f}, CM = {:.5f} ± {:.5f} over the last period; "
+               "period-to-period CL change {:.2f}% of the amplitude; {:.1f} s per period\n",
+               clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / up.periods);
+  return 0;
+}
+
+}  // namespace
+
 int run_case(const RunOptions& o) {
   const CaseConfig c = load_case(o.case_path, o.overrides);
   const std::string out = o.output.empty() ? "results/" + c.name : o.output;
@@ -53,6 +137,7 @@ int run_case(const RunOptions& o) {
   const ReferenceValues ref = make_reference(c);
 
   Multigrid mg(grid, source, fp, c.rk, {c.multigrid.levels, c.multigrid.cycle == "W" ? 2 : 1});
+  mg.set_reference(ref);
   if (!o.quiet)
     fmt::print("stillgrid: case {} — {} blocks, {} cells, M = {}, alpha = {} deg, {} level(s), "
                "{} thread(s)\n",
@@ -88,7 +173,16 @@ int run_case(const RunOptions& o) {
   s["multigrid_levels"] = mg.levels();
   s["memory_bytes_per_cell"] = mg.memory_bytes() / double(grid.cell_count());
   if (!failure.empty()) s["failure"] = failure;
-  write_history_csv(out + "/history.csv", res.history);
+  write_history_csv(out + (c.time.enabled ? "/steady_history.csv" : "/history.csv"), res.history);
+  if (code != 3 && c.time.enabled) {
+    try {
+      code = run_unsteady(c, grid, fp, ref, mg, out, o.quiet, s);
+    } catch (const DivergenceError& e) {
+      failure = e.what();
+      s["failure"] = failure;
+      code = 3;
+    }
+  }
   if (code != 3) {
     write_surface_csv(out + "/surface.csv", wall_surface(mg.fine(), fp));
     if (c.output.cgns) write_solution_cgns(out + "/solution.cgns", grid, mg.fine(), fp);

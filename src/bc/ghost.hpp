@@ -30,11 +30,13 @@ inline State mirror_ghost(const State& wi, Vec3 n, real vb_n) {
 // Characteristic far field from the Riemann invariants normal to the boundary, n the outward unit
 // normal. Subsonic: R+ = q_n + 2c/(γ−1) leaves the domain, R− = q_n∞ − 2c∞/(γ−1) enters; entropy
 // and tangential velocity come from upstream (free stream at inflow, interior at outflow).
-// Supersonic: all from upstream.
-inline State farfield_ghost(const State& wi, Vec3 n, const Primitive& inf, const Gas& g) {
+// Supersonic: all from upstream. A boundary moving with normal speed vb (along n) takes the
+// normal velocities relative to it.
+inline State farfield_ghost(const State& wi, Vec3 n, const Primitive& inf, const Gas& g,
+                            real vb = 0) {
   const Primitive pi = to_primitive(wi, g);
   const real ci = sound_speed(pi.rho, pi.p, g), cinf = sound_speed(inf.rho, inf.p, g);
-  const real qni = dot(pi.q, n), qninf = dot(inf.q, n);
+  const real qni = dot(pi.q, n) - vb, qninf = dot(inf.q, n) - vb;
   if (qninf <= -cinf) return to_conservative(inf, g);  // supersonic inflow
   if (qni >= ci) return wi;                            // supersonic outflow
   const real gm1 = g.gamma - 1;
@@ -44,7 +46,7 @@ inline State farfield_ghost(const State& wi, Vec3 n, const Primitive& inf, const
   const Primitive& up = inflow ? inf : pi;
   const real entropy = up.p / std::pow(up.rho, g.gamma);
   Primitive b;
-  b.q = up.q + (qn - dot(up.q, n)) * n;
+  b.q = up.q + (qn + vb - dot(up.q, n)) * n;
   b.rho = std::pow(c * c / (g.gamma * entropy), 1 / gm1);
   b.p = b.rho * c * c / g.gamma;
   return to_conservative(b, g);

@@ -1,5 +1,7 @@
 #include "io/case_setup.hpp"
 
+#include <numbers>
+
 #include "core/error.hpp"
 #include "gridgen/airfoil.hpp"
 #include "gridio/cgns_io.hpp"
@@ -64,7 +66,25 @@ FlowParams make_flow_params(const CaseConfig& c) {
   fp.gas.gamma = c.flow.gamma;
   fp.inf = freestream(c.flow.mach, c.flow.alpha_deg, c.flow.beta_deg, fp.gas);
   fp.diss = c.dissipation;
+  // On by default for the built-in airfoil grids (2D slabs), where it removes most of the lift
+  // error of a far field at 20–30 chords.
+  fp.vortex.enabled = c.flow.farfield_vortex == 1 || (c.flow.farfield_vortex == -1 && c.grid.type == "naca");
+  fp.vortex.centre = c.reference.moment_point;
   return fp;
+}
+
+PrescribedMotion make_motion(const CaseConfig& c, const FlowParams& fp) {
+  const real deg = std::numbers::pi / 180;
+  PrescribedMotion m;
+  m.omega = 2 * c.motion.reduced_frequency * norm(fp.inf.q) / c.reference.length;
+  m.pitch_amp = c.motion.pitch_amp_deg * deg;
+  m.pivot = c.motion.pivot;
+  m.plunge_amp = c.motion.plunge_amp;
+  m.plunge_phase = c.motion.plunge_phase_deg * deg;
+  m.mode = c.motion.mode;
+  m.mode_amp = c.motion.mode_amp;
+  m.mode_phase = c.motion.mode_phase_deg * deg;
+  return m;
 }
 
 ReferenceValues make_reference(const CaseConfig& c) {

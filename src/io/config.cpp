@@ -147,8 +147,8 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
   t->insert_or_assign(path.substr(dot + 1), *parsed.get("v"));
 }
 
-constexpr const char* kSections[] = {"grid",      "flow",      "numerics", "solver",
-                                     "multigrid", "reference", "output"};
+constexpr const char* kSections[] = {"grid",      "flow",   "numerics", "solver", "multigrid",
+                                     "reference", "output", "time",     "motion", "wall"};
 
 bool is_section(const std::string& name) {
   return std::any_of(std::begin(kSections), std::end(kSections),
@@ -226,7 +226,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     for (const auto& [k, v] : root)
       if (std::string(k.str()) != "name" && !v.is_table() && !is_section(std::string(k.str())))
         input_error("{}: unknown top-level key '{}' (expected name or the sections grid, flow, "
-                    "numerics, solver, multigrid, reference, output)",
+                    "numerics, solver, multigrid, reference, output, time, motion, wall)",
                     source, k.str());
     s.finish();
   }
@@ -237,6 +237,12 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.read("alpha_deg", c.flow.alpha_deg, -90.0, 90.0);
     s.read("beta_deg", c.flow.beta_deg, -90.0, 90.0);
     s.read("gamma", c.flow.gamma, 1.01, 2.0);
+    if (s.has("farfield_vortex")) {
+      bool on = false;
+      s.read("farfield_vortex", on);
+      c.flow.farfield_vortex = on ? 1 : 0;
+    }
+    s.mark("farfield_vortex");
     s.finish();
   }
   {
@@ -278,6 +284,42 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.read_vec3("moment_point", c.reference.moment_point);
     s.finish();
   }
+  {
+    Section s(sub(root, "time", source), "time", source);
+    c.time.enabled = s.table() != nullptr;
+    UnsteadyParams& u = c.time.params;
+    s.read("steps_per_period", u.steps_per_period, 4, 100000);
+    s.read("periods", u.periods, 1, 10000);
+    s.read("inner_cycles", u.inner_cycles, 1, 100000);
+    s.read("inner_drop", u.inner_drop, 0.0, 16.0);
+    s.read("force_tol", u.force_tol, 0.0, 1.0);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "motion", source), "motion", source);
+    MotionConfig& m = c.motion;
+    s.read("pitch_amp_deg", m.pitch_amp_deg, -45.0, 45.0);
+    s.read("reduced_frequency", m.reduced_frequency, 0.0, 100.0);
+    s.read_vec3("pivot", m.pivot);
+    s.read("plunge_amp", m.plunge_amp, -10.0, 10.0);
+    s.read("plunge_phase_deg", m.plunge_phase_deg, -360.0, 360.0);
+    s.read_choice("mode", m.mode, {"none", "camber", "bending"});
+    s.read("mode_amp", m.mode_amp, -1.0, 1.0);
+    s.read("mode_phase_deg", m.mode_phase_deg, -360.0, 360.0);
+    s.finish();
+  }
+  {
+    Section s(sub(root, "wall", source), "wall", source);
+    std::string method = "moving-grid";
+    s.read_choice("method", method, {"moving-grid", "transpiration"});
+    c.time.params.method =
+        method == "moving-grid" ? WallMethod::MovingGrid : WallMethod::Transpiration;
+    s.finish();
+  }
+  if (c.time.enabled && c.motion.reduced_frequency <= 0)
+    input_error("{}: motion.reduced_frequency must be > 0 for an unsteady case ([time] present)",
+                source);
+  c.time.params.alpha_mean_deg = c.flow.alpha_deg;
   {
     Section s(sub(root, "output", source), "output", source);
     s.read("monitor_every", c.output.monitor_every, 1, 1000000);

@@ -7,6 +7,7 @@
 #include "solver/rk.hpp"
 #include "solver/forces.hpp"
 #include "solver/steady.hpp"
+#include "unsteady/unsteady.hpp"
 
 namespace sg {
 
@@ -39,6 +40,7 @@ struct FlowConfig {
   double alpha_deg = 0;
   double beta_deg = 0;
   double gamma = 1.4;
+  int farfield_vortex = -1;  // point-vortex far-field correction: 1 on, 0 off, −1 auto (2D grids)
 };
 
 struct MultigridConfig {
@@ -49,6 +51,22 @@ struct MultigridConfig {
 struct OutputConfig {
   int monitor_every = 10;
   bool cgns = true;
+};
+
+struct TimeConfig {
+  bool enabled = false;  // a [time] section makes the case unsteady
+  UnsteadyParams params;
+};
+
+struct MotionConfig {
+  double pitch_amp_deg = 0;
+  double reduced_frequency = 0;  // k = ωc/(2U∞)
+  Vec3 pivot{0.25, 0, 0};
+  double plunge_amp = 0;  // chords
+  double plunge_phase_deg = 0;
+  std::string mode = "none";
+  double mode_amp = 0;
+  double mode_phase_deg = 0;
 };
 
 struct CaseConfig {
@@ -63,6 +81,8 @@ struct CaseConfig {
   ReferenceValues reference;
   bool reference_area_given = false;
   OutputConfig output;
+  TimeConfig time;
+  MotionConfig motion;
 };
 
 // `path` is a case directory (containing case.toml) or a .toml file. Each override is

@@ -8,7 +8,6 @@ namespace sg {
 
 namespace {
 
-// Area vector of the face normal to d whose lowest node is (i,j,k); it points along +d.
 Vec3 face_area(const Block& b, int d, Index3 n0, Vec3* centre) {
   const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
   Index3 n1 = n0, n2 = n0, n3 = n0;
@@ -23,6 +22,57 @@ Vec3 face_area(const Block& b, int d, Index3 n0, Vec3* centre) {
 }
 
 }  // namespace
+
+Vec3 face_area(const Block& b, int d, Index3 n0) { return face_area(b, d, n0, nullptr); }
+
+real hex_volume(const Vec3 x[8]) {
+  // V = ⅓ Σ_f (x̄_f − x_c)·S_f over the six bilinear faces, outward.
+  Vec3 xc{};
+  for (int n = 0; n < 8; ++n) xc += x[n];
+  xc = 0.125 * xc;
+  real v = 0;
+  for (int d = 0; d < 3; ++d) {
+    const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      auto node = [&](int a, int b) {
+        int idx[3];
+        idx[d] = side;
+        idx[t1] = a;
+        idx[t2] = b;
+        return x[idx[0] + 2 * idx[1] + 4 * idx[2]];
+      };
+      const Vec3 xa = node(0, 0), xb = node(1, 0), xcn = node(1, 1), xd = node(0, 1);
+      const Vec3 s = 0.5 * cross(xcn - xa, xd - xb);
+      const Vec3 xf = 0.25 * (xa + xb + xcn + xd);
+      v += (side ? 1.0 : -1.0) * dot(xf - xc, s);
+    }
+  }
+  return v / 3.0;
+}
+
+std::array<std::vector<real>, 3> swept_volumes(const Block& b, const Block& to,
+                                               const BlockGeometry& g) {
+  const Layout& L = g.lay;
+  std::array<std::vector<real>, 3> dv;
+  for (int d = 0; d < 3; ++d) {
+    if (!g.active[d]) continue;
+    dv[d].assign(L.size, 0.0);
+    const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    par::for_each(L.faces(d), [&](int i, int j, int k) {
+      // Hexahedron (t1, t2, time): old face at the bottom, new face at the top. With
+      // t1 × t2 = +d it is right-handed when the face moves along +S.
+      Vec3 x[8];
+      for (int c = 0; c < 8; ++c) {
+        Index3 n{i, j, k};
+        n[t1] += c & 1;
+        n[t2] += (c >> 1) & 1;
+        x[c] = (c & 4 ? to : b).node(n.i, n.j, n.k);
+      }
+      dv[d][L.idx(i, j, k)] = hex_volume(x);
+    });
+  }
+  return dv;
+}
 
 BlockGeometry compute_geometry(const Block& b, const std::string& source,
                                std::array<bool, 3> active) {
@@ -48,23 +98,12 @@ BlockGeometry compute_geometry(const Block& b, const std::string& source,
   const Index3 n = b.cells;
   par::for_each(L.interior(), [&](int i, int j, int k) {
     const long c = i + long(n.i) * (j + long(n.j) * k);
-    // Node average as the cell centre; coordinates relative to it keep the volume sum accurate.
+    Vec3 x[8];
+    for (int n8 = 0; n8 < 8; ++n8) x[n8] = b.node(i + (n8 & 1), j + ((n8 >> 1) & 1), k + (n8 >> 2));
     Vec3 xc{};
-    for (int dk = 0; dk < 2; ++dk)
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) xc += b.node(i + di, j + dj, k + dk);
+    for (const Vec3& p : x) xc += p;
     xc = 0.125 * xc;
-    real v = 0;
-    for (int d = 0; d < 3; ++d) {
-      for (int side = 0; side < 2; ++side) {
-        Index3 n0{i, j, k};
-        n0[d] += side;
-        Vec3 xf;
-        const Vec3 s = face_area(b, d, n0, &xf);
-        v += (side ? 1.0 : -1.0) * dot(xf - xc, s);
-      }
-    }
-    g.vol[L.idx(i, j, k)] = v / 3.0;
+    g.vol[L.idx(i, j, k)] = hex_volume(x);
     g.centre[c] = xc;
   });
   for (long c = 0; c < nc; ++c) {

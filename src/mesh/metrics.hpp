@@ -18,6 +18,8 @@ struct BlockGeometry {
   std::vector<real> vol;                               // cell volumes (layout; 0 in ghosts)
   std::vector<Vec3> centre;                            // cell centres (interior cells)
   std::array<bool, 3> active{true, true, true};        // false: one cell between two symmetry planes
+  std::array<std::vector<real>, 3> omega;              // moving grid: face volume rates ω = dV/dt
+                                                       // swept by each face (empty if static)
 
   Vec3 face(int d, long f) const { return {S[d][0][f], S[d][1][f], S[d][2][f]}; }
 };
@@ -26,6 +28,19 @@ struct BlockGeometry {
 // InputError naming `source`, the block and the first cell whose volume is not positive.
 BlockGeometry compute_geometry(const Block& b, const std::string& source,
                                std::array<bool, 3> active = {true, true, true});
+
+// Area vector of the face normal to d whose lowest node is n0, along +d: ½ (x_c − x_a) × (x_d − x_b).
+Vec3 face_area(const Block& b, int d, Index3 n0);
+
+// Volume of the hexahedron with nodes x[di + 2 dj + 4 dk], by the same face formula as the cells.
+real hex_volume(const Vec3 x[8]);
+
+// Volume swept by every face of block `b` moving to the node positions of `to` (same dimensions),
+// positive when a face moves along its area vector S (face arrays of g's layout, active
+// directions). Σ over a cell's faces (outward) equals V(to) − V(b) to round-off: the discrete
+// geometric conservation law.
+std::array<std::vector<real>, 3> swept_volumes(const Block& b, const Block& to,
+                                               const BlockGeometry& g);
 
 // Sum of |Σ_faces S| over the cells of a block relative to the mean face area: a closure check.
 real max_closure_error(const BlockGeometry& g);

@@ -4,7 +4,8 @@
 //   ε₂ = k₂ max(ν_L, ν_R),  ε₄ = max(0, k₄ − ε₂),  ν_i = |p_{i+1} − 2p_i + p_{i−1}| / (p_{i+1} + 2p_i + p_{i−1}).
 // Scalar (JST): Λ is the face spectral radius with Martinelli's directional scaling.
 // Matrix (Swanson & Turkel 1992): Λ replaced by |A| of the face-averaged state, its eigenvalues
-// limited from below near stagnation and sonic points.
+// limited from below near stagnation and sonic points. On a moving face the contravariant velocity
+// is relative to the face: U = q·S − ω.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -34,11 +35,11 @@ inline real pressure_sensor(real pm, real p0, real pp) {
 //   δ₁ = a₁ Δp/c² + a₂ ρΔV,  δ₂ = a₁ ρΔV + a₂ Δp,  a₁ = ½(λ₊+λ₋) − λa,  a₂ = (λ₊−λ₋)/(2c),
 // Δp and ρΔV the pressure and normal-velocity parts of X linearised at avg.
 inline State matrix_abs(const State& avg, Vec3 S, const State& X, const Gas& g,
-                        const DissipationParams& prm) {
+                        const DissipationParams& prm, real omega = 0) {
   const Primitive pa = to_primitive(avg, g);
   const real c = sound_speed(pa.rho, pa.p, g), area = norm(S);
   const Vec3 nh = (1 / area) * S;
-  const real U = dot(pa.q, S), vn = dot(pa.q, nh);
+  const real U = dot(pa.q, S) - omega, vn = dot(pa.q, nh);
   const real H = (avg.energy() + pa.p) / pa.rho;
   const real rad = std::abs(U) + c * area;
   const real la = std::max(std::abs(U), prm.vl * rad);

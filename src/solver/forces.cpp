@@ -13,10 +13,14 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
     const int d = side_dir(v.side);
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
-        const Vec3 S = v.sign * b.geo.face(d, v.face(l, m));
+        // Into the fluid: the grid face, or on a transpiration wall the displaced normal on the
+        // mean face area (docs/theory.md).
+        const int fi = l + v.nl * m;
+        const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
+                                         : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
         const Vec3 dF = -(b.p[v.interior(l, m, 1)] - fp.inf.p) * S;
         f.force += dF;
-        f.moment += cross(bf.centre[l + v.nl * m] - ref.moment_point, dF);
+        f.moment += cross(bf.centre[fi] - ref.moment_point, dF);
       }
   }
   const real q = 0.5 * fp.inf.rho * dot(fp.inf.q, fp.inf.q);
@@ -38,7 +42,7 @@ std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
     const int d = side_dir(v.side);
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
-        const Vec3 S = v.sign * b.geo.face(d, v.face(l, m));
+        const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m)) : bf.normal[l + v.nl * m];
         pts.push_back({bf.centre[l + v.nl * m], (1 / norm(S)) * S,
                        pressure_coefficient(b.p[v.interior(l, m, 1)], fp.inf), bf.name});
       }

@@ -104,7 +104,11 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
         found = true;
       }
     SG_ASSERT(found);
-    lv.boundaries.push_back({make_face_view(p.block, L, p.range, side), p.type, p.name, {}});
+    BoundaryFaces bf;
+    bf.view = make_face_view(p.block, L, p.range, side);
+    bf.type = p.type;
+    bf.name = p.name;
+    lv.boundaries.push_back(std::move(bf));
   }
   for (const auto& c : conns) lv.connections.push_back(make_copy(c, lv.blocks));
   set_uniform(lv, init, gas);
@@ -123,12 +127,7 @@ std::array<bool, 3> active_directions(const Grid& grid, int ib) {
   return active;
 }
 
-Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
-                      const Gas& gas) {
-  std::vector<BlockGeometry> geos;
-  for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib)
-    geos.push_back(compute_geometry(grid.blocks[ib], source, active_directions(grid, int(ib))));
-  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas);
+void update_face_centres(Level& lv, const Grid& grid) {
   for (auto& bf : lv.boundaries) {
     const FaceView& v = bf.view;
     const Block& blk = grid.blocks[v.block];
@@ -150,6 +149,15 @@ Level make_fine_level(const Grid& grid, const std::string& source, const Primiti
         bf.centre[l + v.nl * m] = 0.25 * x;
       }
   }
+}
+
+Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
+                      const Gas& gas) {
+  std::vector<BlockGeometry> geos;
+  for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib)
+    geos.push_back(compute_geometry(grid.blocks[ib], source, active_directions(grid, int(ib))));
+  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas);
+  update_face_centres(lv, grid);
   return lv;
 }
 

@@ -39,6 +39,10 @@ struct BoundaryFaces {
   BcType type = BcType::Wall;
   std::string name;
   std::vector<Vec3> centre;  // face centres (l + nl m), fine level only
+  // Wall motion (moving grid or transpiration), per face l + nl m; empty for a fixed wall: the
+  // inward unit normal of the actual wall and the wall's velocity along it.
+  std::vector<Vec3> normal;
+  std::vector<real> vbn;
 };
 
 // Ghost cells of block a filled from interior cells of block b: dst[a] ← src[b]. dir_map maps a's
@@ -56,6 +60,7 @@ struct FlowBlock {
   std::array<std::vector<real>, 3> lam;    // cell spectral radii per direction
   std::array<std::vector<real>, 3> scale;  // directional dissipation scaling φ_d
   Field P, Wstart;                         // coarse levels: FAS forcing, restricted state
+  Field Q;                                 // dual time: the old-time-level part of the BDF term
   const Layout& lay() const { return geo.lay; }
   long interior_index(int i, int j, int k) const {
     return i + long(geo.lay.n.i) * (j + long(geo.lay.n.j) * k);
@@ -69,7 +74,19 @@ struct Level {
   std::vector<BoundaryPatch> patches;     // topology at this level's resolution
   std::vector<Connection> topology;
   long cells = 0;
+  // Dual time stepping: the unsteady residual is R + Q + c V W with c = 3/(2Δt) (BDF2) or 1/Δt
+  // (BDF1) and Q holding the old time levels; c = 0 for steady problems.
+  real time_coef = 0;
 };
+
+// The full residual of cell c: Rc − Rd, plus the multigrid forcing and the physical-time terms
+// when present.
+inline State full_residual(const FlowBlock& b, long c, real time_coef) {
+  State r = b.Rc.at(c) - b.Rd.at(c);
+  if (!b.P.c[0].empty()) r = r + b.P.at(c);
+  if (time_coef != 0) r = r + b.Q.at(c) + (time_coef * b.geo.vol[c]) * b.W.at(c);
+  return r;
+}
 
 // Builds a level from block geometries and the topology (node ranges at this level).
 Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatch>& patches,
@@ -82,6 +99,9 @@ std::array<bool, 3> active_directions(const Grid& grid, int block);
 // The fine level of a grid.
 Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
                       const Gas& gas);
+
+// Face centres of the boundary patches of the fine level from the grid nodes (loads, moments).
+void update_face_centres(Level& lv, const Grid& grid);
 
 // Sets W to a uniform state everywhere (ghosts included).
 void set_uniform(Level& lv, const Primitive& s, const Gas& gas);

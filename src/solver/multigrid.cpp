@@ -28,19 +28,6 @@ FaceRange halve(FaceRange r, const std::array<bool, 3>& c) {
   return r;
 }
 
-struct FlowAdd : ResidualHook {
-  void add(Level& lv, int) override {
-    for (auto& b : lv.blocks) {
-      if (b.P.c[0].empty()) continue;
-      const Layout& L = b.lay();
-      par::for_each(L.interior(), [&](int i, int j, int k) {
-        const long c = L.idx(i, j, k);
-        for (int q = 0; q < NVAR; ++q) b.R.c[q][c] += b.P.c[q][c];
-      });
-    }
-  }
-};
-
 }  // namespace
 
 int max_multigrid_levels(const Grid& g, std::string* reason) {
@@ -93,25 +80,30 @@ BlockGeometry agglomerate(const BlockGeometry& f) {
     for (int q = 0; q < 3 && f.active[d]; ++q) c.S[d][q].assign(L.size, 0.0);
   c.vol.assign(L.size, 0.0);
   c.centre.assign(std::size_t(n.i) * n.j * n.k, Vec3{});
-  // Faces: a coarse face is the sum of the fine faces it covers, so closure is inherited.
+  // Faces: a coarse face is the sum of the fine faces it covers, so closure is inherited; so is
+  // the swept volume rate ω of a moving grid, and with it the discrete GCL.
   for (int d = 0; d < 3; ++d) {
     if (!f.active[d]) continue;
+    const bool moving = !f.omega[d].empty();
+    if (moving) c.omega[d].assign(L.size, 0.0);
     const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    auto sum = [&](const std::vector<real>& a, Index3 f0) {
+      real s = 0;
+      for (int b = 0; b < r[t2]; ++b)
+        for (int a2 = 0; a2 < r[t1]; ++a2) {
+          Index3 fi = f0;
+          fi[t1] += a2;
+          fi[t2] += b;
+          s += a[F.idx(fi)];
+        }
+      return s;
+    };
     par::for_each(L.faces(d), [&](int i, int j, int k) {
       const Index3 C{i, j, k};
       Index3 f0;
       for (int e = 0; e < 3; ++e) f0[e] = C[e] * r[e];
-      for (int q = 0; q < 3; ++q) {
-        real s = 0;
-        for (int b = 0; b < r[t2]; ++b)
-          for (int a = 0; a < r[t1]; ++a) {
-            Index3 fi = f0;
-            fi[t1] += a;
-            fi[t2] += b;
-            s += f.S[d][q][F.idx(fi)];
-          }
-        c.S[d][q][L.idx(C)] = s;
-      }
+      for (int q = 0; q < 3; ++q) c.S[d][q][L.idx(C)] = sum(f.S[d][q], f0);
+      if (moving) c.omega[d][L.idx(C)] = sum(f.omega[d], f0);
     });
   }
   par::for_each(L.interior(), [&](int i, int j, int k) {
@@ -207,7 +199,7 @@ void Multigrid::restrict_solution(int l) {
 
 namespace {
 
-// Σ over the fine children of each coarse cell of the fine residual (Rc − Rd + P).
+// Σ over the fine children of each coarse cell of the fine full residual R*.
 void restrict_residual(const Level& f, Level& c) {
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
     const FlowBlock& fb = f.blocks[ib];
@@ -216,20 +208,18 @@ void restrict_residual(const Level& f, Level& c) {
     const Layout& L = cb.lay();
     Index3 r;
     for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
-    const bool forced = !fb.P.c[0].empty();
     par::for_each(L.interior(), [&](int i, int j, int k) {
       const long ci = L.idx(i, j, k);
-      for (int q = 0; q < NVAR; ++q) {
-        real s = 0;
-        for (int dk = 0; dk < r[2]; ++dk)
-          for (int dj = 0; dj < r[1]; ++dj)
-            for (int di = 0; di < r[0]; ++di) {
-              const long fi = F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk);
-              s += fb.Rc.c[q][fi] - fb.Rd.c[q][fi] + (forced ? fb.P.c[q][fi] : 0);
-            }
-        // P = Σ R_fine − R_coarse(W_start): the coarse problem is driven by the fine residual.
-        cb.P.c[q][ci] = s - (cb.Rc.c[q][ci] - cb.Rd.c[q][ci]);
-      }
+      State s;
+      for (int dk = 0; dk < r[2]; ++dk)
+        for (int dj = 0; dj < r[1]; ++dj)
+          for (int di = 0; di < r[0]; ++di)
+            s = s + full_residual(fb, F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk),
+                                  f.time_coef);
+      // P = Σ R*_fine − R*_coarse(W_start): the coarse problem is driven by the fine residual.
+      // P itself is excluded from the coarse term, so it is cleared first.
+      for (int q = 0; q < NVAR; ++q) cb.P.c[q][ci] = 0;
+      cb.P.set(ci, s - full_residual(cb, ci, c.time_coef));
     });
   }
 }
@@ -313,8 +303,7 @@ void Multigrid::prolongate_correction(int l) {
 }
 
 real Multigrid::cycle_at(int l) {
-  FlowAdd hook;
-  const real rms = rk_cycle(lv_[l], fp_[l], rk_, l > 0 ? &hook : nullptr);
+  const real rms = rk_cycle(lv_[l], fp_[l], rk_);
   if (l + 1 == levels()) return rms;
   Level& c = lv_[l + 1];
   restrict_solution(l);
@@ -327,6 +316,131 @@ real Multigrid::cycle_at(int l) {
   return rms;
 }
 
-real Multigrid::cycle() { return cycle_at(0); }
+void Multigrid::set_time_terms(real coef) {
+  for (auto& lv : lv_) lv.time_coef = coef;
+  for (int l = 0; l + 1 < levels(); ++l) {
+    Level& f = lv_[l];
+    Level& c = lv_[l + 1];
+    for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+      const FlowBlock& fb = f.blocks[ib];
+      FlowBlock& cb = c.blocks[ib];
+      const Layout& F = fb.lay();
+      const Layout& L = cb.lay();
+      if (cb.Q.c[0].empty()) cb.Q.resize(L.size);
+      Index3 r;
+      for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
+      par::for_each(L.interior(), [&](int i, int j, int k) {
+        State s;
+        for (int dk = 0; dk < r[2]; ++dk)
+          for (int dj = 0; dj < r[1]; ++dj)
+            for (int di = 0; di < r[0]; ++di)
+              s = s + fb.Q.at(F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk));
+        cb.Q.set(L.idx(i, j, k), s);
+      });
+    }
+  }
+}
+
+namespace {
+
+// Boundary velocities of a moving grid from the face volume rates: q_b·n = sign ω/|S| along the
+// inward normal of each patch face.
+void boundary_motion_from_grid(Level& lv) {
+  for (auto& bf : lv.boundaries) {
+    const FlowBlock& b = lv.blocks[bf.view.block];
+    const FaceView& v = bf.view;
+    const int d = side_dir(v.side);
+    if (!b.geo.active[d] || b.geo.omega[d].empty()) continue;
+    bf.normal.resize(v.count());
+    bf.vbn.resize(v.count());
+    for (int m = 0; m < v.nm; ++m)
+      for (int l = 0; l < v.nl; ++l) {
+        const long f = v.face(l, m);
+        const Vec3 S = b.geo.face(d, f);
+        const real a = norm(S);
+        bf.normal[l + v.nl * m] = (v.sign / a) * S;
+        bf.vbn[l + v.nl * m] = v.sign * b.geo.omega[d][f] / a;
+      }
+  }
+}
+
+}  // namespace
+
+void Multigrid::set_fine_geometry(std::vector<BlockGeometry> geos, const Grid& moved) {
+  for (std::size_t ib = 0; ib < geos.size(); ++ib) lv_[0].blocks[ib].geo = std::move(geos[ib]);
+  for (int l = 1; l < levels(); ++l)
+    for (std::size_t ib = 0; ib < lv_[l].blocks.size(); ++ib)
+      lv_[l].blocks[ib].geo = agglomerate(lv_[l - 1].blocks[ib].geo);
+  for (auto& lv : lv_) boundary_motion_from_grid(lv);
+  update_face_centres(lv_[0], moved);
+}
+
+void Multigrid::set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_area,
+                                const std::vector<std::vector<real>>& vbn,
+                                const std::vector<std::vector<Vec3>>& centre) {
+  for (std::size_t p = 0; p < lv_[0].boundaries.size(); ++p)
+    if (!centre[p].empty()) lv_[0].boundaries[p].centre = centre[p];
+  // Fine level: n = sign S'/|S'| exactly as the fixed wall's normal is formed from S, so zero
+  // displacement and velocity reproduce the slip wall bit for bit.
+  std::vector<std::vector<Vec3>> area = displaced_area;
+  std::vector<std::vector<real>> vel = vbn;
+  for (int l = 0; l < levels(); ++l) {
+    Level& lv = lv_[l];
+    for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
+      BoundaryFaces& bf = lv.boundaries[p];
+      if (bf.type != BcType::Wall) continue;
+      if (area[p].empty()) {
+        bf.normal.clear();
+        bf.vbn.clear();
+        continue;
+      }
+      const FaceView& v = bf.view;
+      bf.normal.resize(v.count());
+      bf.vbn = vel[p];
+      for (int f = 0; f < v.count(); ++f) bf.normal[f] = (v.sign / norm(area[p][f])) * area[p][f];
+    }
+    if (l + 1 == levels()) break;
+    // Coarse faces: S' summed over the covered fine faces in the order agglomerate() sums S;
+    // the normal velocity area-weighted.
+    const Level& c = lv_[l + 1];
+    for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
+      if (area[p].empty()) continue;
+      const FaceView& fv = lv.boundaries[p].view;
+      const FaceView& cv = c.boundaries[p].view;
+      const int rl = fv.nl / cv.nl, rm = fv.nm / cv.nm;
+      std::vector<Vec3> ca(cv.count());
+      std::vector<real> cvb(cv.count());
+      for (int m = 0; m < cv.nm; ++m)
+        for (int l2 = 0; l2 < cv.nl; ++l2) {
+          Vec3 s{};
+          real wsum = 0, vsum = 0;
+          for (int b = 0; b < rm; ++b)
+            for (int a = 0; a < rl; ++a) {
+              const int f = (l2 * rl + a) + fv.nl * (m * rm + b);
+              s += area[p][f];
+              const real w = norm(area[p][f]);
+              wsum += w;
+              vsum += w * vel[p][f];
+            }
+          ca[l2 + cv.nl * m] = s;
+          cvb[l2 + cv.nl * m] = vsum / wsum;
+        }
+      area[p] = std::move(ca);
+      vel[p] = std::move(cvb);
+    }
+  }
+}
+
+real Multigrid::cycle() {
+  const real rms = cycle_at(0);
+  if (fp_[0].vortex.enabled) {
+    fill_ghosts(lv_[0], fp_[0]);
+    const Forces f = integrate_forces(lv_[0], fp_[0], ref_);
+    // Γ = L'/(ρ∞|q∞|) = ½ |q∞| c CL, with L' the lift per unit span and c the reference chord.
+    const real gamma = 0.5 * norm(fp_[0].inf.q) * ref_.length * f.CL;
+    for (auto& fp : fp_) fp.vortex.circulation = gamma;
+  }
+  return rms;
+}
 
 }  // namespace sg

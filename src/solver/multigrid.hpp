@@ -5,6 +5,7 @@
 #pragma once
 #include <vector>
 
+#include "solver/forces.hpp"
 #include "solver/rk.hpp"
 
 namespace sg {
@@ -26,12 +27,29 @@ class Multigrid {
   Multigrid(const Grid& grid, const std::string& source, const FlowParams& fp, const RkParams& rk,
             MultigridParams mp);
 
-  // One cycle; returns the fine-level density residual at its start.
+  // One cycle; returns the fine-level density residual at its start. With the far-field vortex
+  // correction, the circulation follows the fine-level lift after every cycle.
   real cycle();
+  void set_reference(const ReferenceValues& ref) { ref_ = ref; }
   Level& fine() { return lv_.front(); }
   Level& level(int l) { return lv_[l]; }
   int levels() const { return int(lv_.size()); }
   std::size_t memory_bytes() const;
+
+  // Time-dependent problems (dual time stepping):
+  // the BDF coefficient c and the old-time source Q of the fine level, copied/summed to every
+  // coarse level (Q ~ V W sums over the children).
+  void set_time_terms(real coef);
+  // A moved fine grid: new geometry and face volume rates ω, agglomerated to every level, and the
+  // wall/boundary velocities (q_b·n = ω/|S|) of every patch.
+  void set_fine_geometry(std::vector<BlockGeometry> geos, const Grid& moved);
+  // Transpiration: per fine wall face the displaced inward unit normal... given as the displaced
+  // face area vectors S' (inward-oriented as the grid's S) and the body velocity along the normal;
+  // restricted to every level. Empty vectors restore the fixed wall.
+  // `centre` (displaced face centres) replaces the fine wall face centres used for the loads.
+  void set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_area,
+                       const std::vector<std::vector<real>>& vbn,
+                       const std::vector<std::vector<Vec3>>& centre);
 
   // Transfers, public for tests.
   void restrict_solution(int l);        // W_{l+1} = Σ V W_l / V_{l+1}
@@ -43,6 +61,7 @@ class Multigrid {
   std::vector<FlowParams> fp_;
   RkParams rk_;
   MultigridParams mp_;
+  ReferenceValues ref_;
 };
 
 }  // namespace sg

@@ -14,6 +14,25 @@ Primitive freestream(real mach, real alpha_deg, real beta_deg, const Gas& gas) {
   return s;
 }
 
+Primitive farfield_state(const FlowParams& fp, Vec3 x) {
+  if (!fp.vortex.enabled || fp.vortex.circulation == 0) return fp.inf;
+  const Primitive& inf = fp.inf;
+  const real U = std::hypot(inf.q.x, inf.q.y), c2inf = fp.gas.gamma * inf.p / inf.rho;
+  const real M2 = U * U / c2inf, beta = std::sqrt(std::max(real(0), 1 - M2));
+  const real alpha = std::atan2(inf.q.y, inf.q.x);
+  const real dx = x.x - fp.vortex.centre.x, dy = x.y - fp.vortex.centre.y;
+  const real r = std::hypot(dx, dy), th = std::atan2(dy, dx);
+  const real s = std::sin(th - alpha);
+  const real f = fp.vortex.circulation * beta / (2 * std::numbers::pi * r * (1 - M2 * s * s));
+  Primitive b;
+  b.q = {inf.q.x + f * std::sin(th), inf.q.y - f * std::cos(th), inf.q.z};
+  const real gm1 = fp.gas.gamma - 1;
+  const real c2 = c2inf + 0.5 * gm1 * (dot(inf.q, inf.q) - dot(b.q, b.q));
+  b.rho = inf.rho * std::pow(c2 / c2inf, 1 / gm1);
+  b.p = inf.p * std::pow(b.rho / inf.rho, fp.gas.gamma);
+  return b;
+}
+
 namespace {
 
 template <class F>
@@ -36,19 +55,28 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
       const Vec3 S = b.geo.face(d, v.face(l, m));
       return (v.sign / norm(S)) * S;
     };
+    const bool moving = !bf.vbn.empty();
     switch (bf.type) {
       case BcType::Wall:
       case BcType::Symmetry:
         each_face_cell(v, [&](int l, int m) {
-          const Vec3 n = inward_normal(l, m);
+          // (q − q_b)·n = 0: on a moving grid n is the face's own normal; with transpiration
+          // it is the normal of the displaced wall, imposed on the mean face (DESIGN.md §2).
+          const int f = l + v.nl * m;
+          const Vec3 n = moving ? bf.normal[f] : inward_normal(l, m);
+          const real vb = moving ? bf.vbn[f] : 0.0;
           for (int g = 1; g <= NG; ++g)
-            b.W.set(v.ghost(l, m, g), bc::mirror_ghost(b.W.at(v.interior(l, m, g)), n, 0.0));
+            b.W.set(v.ghost(l, m, g), bc::mirror_ghost(b.W.at(v.interior(l, m, g)), n, vb));
         });
         break;
       case BcType::Farfield:
         each_face_cell(v, [&](int l, int m) {
-          const State g = bc::farfield_ghost(b.W.at(v.interior(l, m, 1)), -inward_normal(l, m),
-                                             fp.inf, fp.gas);
+          const long c = v.interior(l, m, 1);
+          const Index3 ci = b.lay().cell(c);
+          const Primitive inf =
+              farfield_state(fp, b.geo.centre[b.interior_index(ci.i, ci.j, ci.k)]);
+          const real vb = moving ? -bf.vbn[l + v.nl * m] : 0.0;  // outward speed of the boundary
+          const State g = bc::farfield_ghost(b.W.at(c), -inward_normal(l, m), inf, fp.gas, vb);
           for (int k = 1; k <= NG; ++k) b.W.set(v.ghost(l, m, k), g);
         });
         break;
@@ -82,8 +110,11 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
       for (int d = 0; d < 3; ++d) {
         lam[d] = 0;
         if (b.geo.active[d]) {
+          // |q·S − ω| + c|S| on the mean face of the cell, ω the face volume rate of a moving grid
           const Vec3 s = 0.5 * (b.geo.face(d, c) + b.geo.face(d, c + L.stride(d)));
-          lam[d] = spectral_radius(pr, s, fp.gas);
+          const real w =
+              b.geo.omega[d].empty() ? 0.0 : 0.5 * (b.geo.omega[d][c] + b.geo.omega[d][c + L.stride(d)]);
+          lam[d] = std::abs(dot(pr.q, s) - w) + sound_speed(pr.rho, pr.p, fp.gas) * norm(s);
         }
         b.lam[d][c] = lam[d];
       }
@@ -134,18 +165,25 @@ void face_fluxes(FlowBlock& b, const FlowParams& fp, bool dissipation) {
   const long s = L.stride(D);
   const auto& S = b.geo.S[D];
   const real* p = b.p.data();
+  const real* omega = b.geo.omega[D].empty() ? nullptr : b.geo.omega[D].data();
   par::for_each(L.faces(D), [&](int i, int j, int k) {
     const long r = L.idx(i, j, k), l = r - s;
     const Vec3 area{S[0][r], S[1][r], S[2][r]};
     const State wl = b.W.at(l), wr = b.W.at(r);
-    b.Fc.set(r, 0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)));
+    // G·S = F(W)·S − ω W on a face sweeping the volume rate ω (DESIGN.md §2).
+    if (omega)
+      b.Fc.set(r, 0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)) -
+                      (0.5 * omega[r]) * (wl + wr));
+    else
+      b.Fc.set(r, 0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)));
     if (!dissipation) return;
     const real nu_l = pressure_sensor(p[l - s], p[l], p[r]);
     const real nu_r = pressure_sensor(p[l], p[r], p[r + s]);
     const State x = jst_difference(b.W.at(l - s), wl, wr, b.W.at(r + s), nu_l, nu_r, fp.diss);
     if constexpr (Matrix) {
       const real phi = 0.5 * (b.scale[D][l] + b.scale[D][r]);
-      b.Fd.set(r, phi * matrix_abs(0.5 * (wl + wr), area, x, fp.gas, fp.diss));
+      b.Fd.set(r, phi * matrix_abs(0.5 * (wl + wr), area, x, fp.gas, fp.diss,
+                                       omega ? omega[r] : 0.0));
     } else {
       const real lam = 0.5 * (b.lam[D][l] * b.scale[D][l] + b.lam[D][r] * b.scale[D][r]);
       b.Fd.set(r, lam * x);

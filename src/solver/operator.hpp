@@ -6,11 +6,26 @@
 
 namespace sg {
 
+// Point-vortex correction of the far-field state for 2D lifting cases (Thomas & Salas 1986):
+// the far field sees the free stream plus the compressible vortex of circulation Γ = ½|q∞| c CL
+// at `centre`, so a far field at 20–30 chords gives the lift of an unbounded domain.
+struct FarfieldVortex {
+  bool enabled = false;
+  Vec3 centre{0.25, 0, 0};
+  real circulation = 0;  // Γ, positive for positive lift (clockwise when the flow goes along +x)
+};
+
 struct FlowParams {
   Gas gas;
   Primitive inf;  // free stream
   DissipationParams diss;
+  FarfieldVortex vortex;
 };
+
+// The far-field state at x: the free stream, or with the vortex correction
+//   q = q∞ + Γβ/(2πr) · (sin θ, −cos θ)/(1 − M² sin²(θ − α)),  β = √(1 − M²),
+// θ the polar angle about the vortex, and ρ, p from constant total enthalpy and entropy.
+Primitive farfield_state(const FlowParams& fp, Vec3 x);
 
 // Free stream at Mach M, angle of attack α (x–y plane) and sideslip β: ρ = 1, c = 1.
 Primitive freestream(real mach, real alpha_deg, real beta_deg, const Gas& gas);

@@ -106,7 +106,7 @@ real density_residual_rms(const Level& lv) {
       real s = 0;
       for (int i = 0; i < L.n.i; ++i) {
         const long c = L.idx(i, j, k);
-        const real r = (b.Rc.c[0][c] - b.Rd.c[0][c]) / b.geo.vol[c];
+        const real r = full_residual(b, c, lv.time_coef)[0] / b.geo.vol[c];
         s += r * r;
       }
       return s;
@@ -115,7 +115,8 @@ real density_residual_rms(const Level& lv) {
   return std::sqrt(sum / real(lv.cells));
 }
 
-real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk, ResidualHook* hook) {
+real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
+  const real tc = lv.time_coef;
   for (auto& b : lv.blocks) b.W0 = b.W;
   real rms = 0;
   for (int q = 0; q < 5; ++q) {
@@ -131,10 +132,9 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk, ResidualHook*
       const Layout& L = b.lay();
       par::for_each(L.interior(), [&](int i, int j, int k) {
         const long c = L.idx(i, j, k);
-        for (int v = 0; v < NVAR; ++v) b.R.c[v][c] = b.Rc.c[v][c] - b.Rd.c[v][c];
+        b.R.set(c, full_residual(b, c, tc));
       });
     }
-    if (hook) hook->add(lv, q);
     smooth_residual(lv, rk);
     for (auto& b : lv.blocks) {
       const Layout& L = b.lay();
@@ -142,7 +142,13 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk, ResidualHook*
       par::for_each(L.interior(), [&](int i, int j, int k) {
         const long c = L.idx(i, j, k);
         const real f = a * b.dt[c] / b.geo.vol[c];
-        for (int v = 0; v < NVAR; ++v) b.W.c[v][c] = b.W0.c[v][c] - f * b.R.c[v][c];
+        if (tc == 0) {
+          for (int v = 0; v < NVAR; ++v) b.W.c[v][c] = b.W0.c[v][c] - f * b.R.c[v][c];
+        } else {
+          const real at = a * b.dt[c] * tc, inv = 1 / (1 + at);
+          for (int v = 0; v < NVAR; ++v)
+            b.W.c[v][c] = (b.W0.c[v][c] + at * b.W.c[v][c] - f * b.R.c[v][c]) * inv;
+        }
       });
     }
   }

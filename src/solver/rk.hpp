@@ -23,17 +23,14 @@ void local_time_step(Level& lv, const RkParams& rk);
 // ε_d = max(0, ¼[(CFL/CFL* · λ_d/(λ_d + ψ Σ_{e≠d} λ_e))² − 1]).
 void smooth_residual(Level& lv, const RkParams& rk);
 
-// Optional extra terms added to the residual before smoothing (multigrid forcing, physical-time
-// source). Called with the level after R = Rc − Rd has been formed.
-struct ResidualHook {
-  virtual ~ResidualHook() = default;
-  virtual void add(Level& lv, int stage) = 0;
-};
+// One RK cycle on the full residual (with the multigrid forcing and the physical-time terms the
+// level carries). The physical-time term c V W is treated point-implicitly in every stage:
+//   W⁽q⁾ (1 + α_q Δτ c) = W⁽⁰⁾ + α_q Δτ c W⁽q−1⁾ − α_q Δτ/V · R̄*(W⁽q−1⁾),
+// so small physical steps stay stable and the fixed point is R* = 0. Returns the RMS of the
+// density part of R*/V at the start of the cycle.
+real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk);
 
-// One RK cycle. Returns the RMS of the density residual R/V at the start of the cycle.
-real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk, ResidualHook* hook = nullptr);
-
-// RMS of R_ρ/V over the level's interior cells (order-independent of the thread count).
+// RMS of R*_ρ/V over the level's interior cells (independent of the thread count).
 real density_residual_rms(const Level& lv);
 
 // Throws DivergenceError naming block, cell and position of the first cell with NaN, Inf,

@@ -1,0 +1,121 @@
+#include "motion/wall_motion.hpp"
+
+#include <cmath>
+
+#include "mesh/metrics.hpp"
+
+namespace sg {
+
+namespace {
+
+real blend(real s) { return 1 - s * s * (3 - 2 * s); }
+
+bool on_wall(const Grid& g, int ib, int i, int k) {
+  for (const auto& p : g.patches)
+    if (p.block == ib && p.type == BcType::Wall && p.range.begin.j == 0 && p.range.end.j == 0 &&
+        i >= p.range.begin.i && i <= p.range.end.i && k >= p.range.begin.k && k <= p.range.end.k)
+      return true;
+  return false;
+}
+
+void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, Block& out) {
+  const Block& b = base.blocks[ib];
+  const Index3 n = b.node_dims();
+  for (int k = 0; k < n.k; ++k) {
+    // Foot displacements along jmin.
+    std::vector<Vec3> foot(n.i);
+    std::vector<int> wall(n.i, 0);
+    for (int i = 0; i < n.i; ++i) wall[i] = on_wall(base, ib, i, k);
+    for (int i = 0; i < n.i; ++i) {
+      if (wall[i]) {
+        foot[i] = m.displacement(b.node(i, 0, k), t);
+        continue;
+      }
+      // Nearest wall foot along i (searching both ways), faded with the arc length along the cut.
+      int best = -1;
+      for (int dist = 1; dist < n.i && best < 0; ++dist) {
+        if (i - dist >= 0 && wall[i - dist]) best = i - dist;
+        else if (i + dist < n.i && wall[i + dist]) best = i + dist;
+      }
+      if (best < 0) continue;
+      const int step = best < i ? 1 : -1, end = best < i ? n.i - 1 : 0;
+      real along = 0, total = 0;
+      for (int a = best; a != end; a += step) {
+        const real len = norm(b.node(a + step, 0, k) - b.node(a, 0, k));
+        total += len;
+        if ((step > 0 && a < i) || (step < 0 && a > i)) along += len;
+      }
+      foot[i] = blend(total > 0 ? along / total : 1) * m.displacement(b.node(best, 0, k), t);
+    }
+    for (int i = 0; i < n.i; ++i) {
+      real total = 0;
+      for (int j = 1; j < n.j; ++j) total += norm(b.node(i, j, k) - b.node(i, j - 1, k));
+      real along = 0;
+      for (int j = 0; j < n.j; ++j) {
+        if (j > 0) along += norm(b.node(i, j, k) - b.node(i, j - 1, k));
+        out.node(i, j, k) = b.node(i, j, k) + blend(along / total) * foot[i];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t) {
+  Grid g = base;
+  for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
+    Block& b = g.blocks[ib];
+    if (m.rigid()) {
+      for (std::size_t n = 0; n < b.nodes.size(); ++n)
+        b.nodes[n] = m.position(base.blocks[ib].nodes[n], t);
+    } else {
+      deform_block(base, int(ib), m, t, b);
+    }
+  }
+  return g;
+}
+
+WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real t) {
+  WallArrays w;
+  w.area.resize(base.patches.size());
+  w.vbn.resize(base.patches.size());
+  w.centre.resize(base.patches.size());
+  for (std::size_t p = 0; p < base.patches.size(); ++p) {
+    const BoundaryPatch& bp = base.patches[p];
+    if (bp.type != BcType::Wall) continue;
+    const Block& b = base.blocks[bp.block];
+    const Side side = bp.range.side(b);
+    const int d = side_dir(side), t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    const real sign = side_high(side) ? -1 : 1;
+    // The four displaced nodes of each face, in a block-shaped scratch holding the face's nodes.
+    Block moved;
+    moved.cells = {1, 1, 1};
+    moved.nodes.resize(8);
+    for (int mm = bp.range.begin[t2]; mm < bp.range.end[t2]; ++mm)
+      for (int ll = bp.range.begin[t1]; ll < bp.range.end[t1]; ++ll) {
+        Index3 n0 = bp.range.begin;
+        n0[t1] = ll;
+        n0[t2] = mm;
+        Vec3 vel{}, xc{};
+        for (int c = 0; c < 4; ++c) {
+          Index3 q = n0;
+          q[t1] += c & 1;
+          q[t2] += c >> 1;
+          Index3 local{0, 0, 0};
+          local[t1] = c & 1;
+          local[t2] = c >> 1;
+          const Vec3 x0 = b.node(q.i, q.j, q.k);
+          moved.node(local.i, local.j, local.k) = m.position(x0, t);
+          vel += 0.25 * m.velocity(x0, t);
+          xc += 0.25 * moved.node(local.i, local.j, local.k);
+        }
+        w.centre[p].push_back(xc);
+        const Vec3 S = face_area(moved, d, {0, 0, 0});
+        w.area[p].push_back(S);
+        w.vbn[p].push_back(dot(vel, (sign / norm(S)) * S));
+      }
+  }
+  return w;
+}
+
+}  // namespace sg
