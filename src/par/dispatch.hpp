@@ -9,6 +9,12 @@
 
 #include "core/types.hpp"
 
+// Kernel lambdas marked SG_INLINE are inlined into the dispatcher's loop, so the loop over i is
+// one piece of straight code the compiler can vectorise.
+#define SG_INLINE __attribute__((always_inline))
+// A loop whose iterations are independent (vectorisation hint).
+#define SG_SIMD _Pragma("omp simd")
+
 namespace sg::par {
 
 // Half-open box [lo, hi) of indices.
@@ -31,6 +37,13 @@ void for_each(const Box& b, F&& f) {
 #pragma omp simd
     for (int i = b.lo.i; i < b.hi.i; ++i) f(i, j, k);
   }
+}
+
+// Calls f(c) for every flat index c in [0, n) (whole-array sweeps).
+template <class F>
+void for_range(long n, F&& f) {
+#pragma omp parallel for simd schedule(static) if (n > 4096)
+  for (long c = 0; c < n; ++c) f(c);
 }
 
 // Calls f(line_index) for n independent lines (e.g. tridiagonal solves).

@@ -94,11 +94,20 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
     const real *r = b.W.c[0].data(), *mx = b.W.c[1].data(), *my = b.W.c[2].data(),
                *mz = b.W.c[3].data(), *e = b.W.c[4].data();
     real* p = b.p.data();
-#pragma omp parallel for simd schedule(static)
-    for (long c = 0; c < n; ++c)
+    par::for_range(n, [=](long c) SG_INLINE {
       p[c] = gm1 * (e[c] - 0.5 * (mx[c] * mx[c] + my[c] * my[c] + mz[c] * mz[c]) / r[c]);
+    });
   }
 }
+
+namespace {
+
+// r^σ, with the usual σ = ⅔ as ∛(r²): a third of the cost of std::pow.
+inline real ratio_power(real r, real sigma) {
+  return sigma == 2.0 / 3 ? std::cbrt(r * r) : std::pow(r, sigma);
+}
+
+}  // namespace
 
 void spectral_radii(Level& lv, const FlowParams& fp) {
   for (auto& b : lv.blocks) {
@@ -124,7 +133,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
         real phi = 1;
         if (b.geo.active[d])
           for (int e = 0; e < 3; ++e)
-            if (e != d && b.geo.active[e]) phi += std::pow(lam[e] / lam[d], fp.diss.sigma);
+            if (e != d && b.geo.active[e]) phi += ratio_power(lam[e] / lam[d], fp.diss.sigma);
         b.scale[d][c] = phi;
       }
     });
@@ -166,7 +175,7 @@ void face_fluxes(FlowBlock& b, const FlowParams& fp, bool dissipation) {
   const auto& S = b.geo.S[D];
   const real* p = b.p.data();
   const real* omega = b.geo.omega[D].empty() ? nullptr : b.geo.omega[D].data();
-  par::for_each(L.faces(D), [&](int i, int j, int k) {
+  par::for_each(L.faces(D), [&](int i, int j, int k) SG_INLINE {
     const long r = L.idx(i, j, k), l = r - s;
     const Vec3 area{S[0][r], S[1][r], S[2][r]};
     const State wl = b.W.at(l), wr = b.W.at(r);

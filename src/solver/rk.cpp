@@ -74,13 +74,13 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
       for (int i = 1; i < n; ++i) {
         real* r = R + i * s;
         const std::size_t a = std::size_t(i) * width;
-#pragma omp simd
+SG_SIMD
         for (int w = 0; w < width; ++w) r[w * ws] = (r[w * ws] + eps[a + w] * r[w * ws - s]) * inv[a + w];
       }
       for (int i = n - 2; i >= 0; --i) {
         real* r = R + i * s;
         const std::size_t a = std::size_t(i) * width;
-#pragma omp simd
+SG_SIMD
         for (int w = 0; w < width; ++w) r[w * ws] -= cp[a + w] * r[w * ws + s];
       }
     }

@@ -1,0 +1,235 @@
+// Dual time stepping, moving grids and the transpiration wall: the discrete GCL (uniform flow
+// stays uniform on moving and deforming grids), bitwise reduction of the transpiration wall to the
+// slip wall, uniform flow through a plunging transpiration wall, and the orders in time (BDF2)
+// and in the rotation angle (transpiration vs rotated grid).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "../support/grids.hpp"
+#include "gridgen/airfoil.hpp"
+#include "mesh/metrics.hpp"
+#include "motion/wall_motion.hpp"
+#include "unsteady/unsteady.hpp"
+
+using namespace sg;
+using namespace sg::testing;
+
+namespace {
+
+// Two perturbed curvilinear blocks, far field everywhere, joined by a connection; 8×8×4 cells
+// each so that two multigrid levels exist.
+Grid two_blocks() {
+  Grid g;
+  const Index3 n{8, 8, 4};
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "a"));
+  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "b"));
+  perturb(g.blocks[0], 0.2, 3);
+  perturb(g.blocks[1], 0.2, 4);
+  for (int b = 0; b < 2; ++b)
+    for (int s = 0; s < 6; ++s)
+      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
+        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "ff"});
+  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax), whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "c"});
+  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin), whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "c"});
+  return g;
+}
+
+real max_deviation(Multigrid& mg, const FlowParams& fp) {
+  const State inf = to_conservative(fp.inf, fp.gas);
+  real worst = 0;
+  for (int l = 0; l < mg.levels(); ++l)
+    for (const auto& b : mg.level(l).blocks) {
+      const Layout& L = b.lay();
+      for (int k = 0; k < L.n.k; ++k)
+        for (int j = 0; j < L.n.j; ++j)
+          for (int i = 0; i < L.n.i; ++i)
+            for (int q = 0; q < NVAR; ++q)
+              worst = std::max(worst, std::abs(b.W.c[q][L.idx(i, j, k)] - inf[q]));
+    }
+  return worst;
+}
+
+void run_gcl(const GridAtTime& grid_at, const PrescribedMotion& m) {
+  const Grid g = two_blocks();
+  FlowParams fp;
+  fp.inf = freestream(0.6, 5, 3, fp.gas);
+  Multigrid mg(g, "gcl", fp, RkParams{}, {2, 2});
+  UnsteadyParams up;
+  up.steps_per_period = 8;
+  up.inner_cycles = 4;
+  up.inner_drop = 99;
+  up.force_tol = 0;
+  UnsteadySolver s(mg, g, fp, ReferenceValues{}, m, up, grid_at);
+  for (int n = 0; n < 5; ++n) s.step();  // BDF1, then BDF2 steps
+  EXPECT_LE(max_deviation(mg, fp), 1e-12);
+}
+
+}  // namespace
+
+TEST(GeometricConservation, UniformFlowOnRigidlyMovingGrid) {
+  PrescribedMotion m;
+  m.omega = 0.7;
+  m.pitch_amp = 0.3;
+  m.pivot = {0.4, 0.3, 0};
+  m.plunge_amp = 0.2;
+  m.plunge_phase = 0.5;
+  run_gcl(nullptr, m);
+}
+
+TEST(GeometricConservation, UniformFlowOnDeformingGrid) {
+  const Grid base = two_blocks();
+  PrescribedMotion m;
+  m.omega = 0.9;
+  // Interior nodes oscillate with different phases; boundary nodes stay, so blocks still match.
+  auto grid_at = [&](real t) {
+    Grid g = base;
+    for (auto& b : g.blocks) {
+      const Index3 n = b.cells;
+      for (int k = 1; k < n.k; ++k)
+        for (int j = 1; j < n.j; ++j)
+          for (int i = 1; i < n.i; ++i) {
+            Vec3& x = b.node(i, j, k);
+            const real ph = 3 * x.x + 2 * x.y + x.z;
+            x += 0.02 * std::sin(m.omega * t + ph) * Vec3{1, -0.5, 0.7};
+          }
+    }
+    return g;
+  };
+  run_gcl(grid_at, m);
+}
+
+namespace {
+
+gridgen::CGridSpec small_cgrid() {
+  gridgen::CGridSpec s;
+  s.n_airfoil = 64;
+  s.n_wake = 16;
+  s.n_normal = 16;
+  return s;
+}
+
+}  // namespace
+
+TEST(Transpiration, ZeroMotionEqualsSlipWallBitForBit) {
+  const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.75, 2, 0, fp.gas);
+  Multigrid a(g, "c", fp, RkParams{}, {3, 2});
+  Multigrid b(g, "c", fp, RkParams{}, {3, 2});
+  PrescribedMotion none;  // zero amplitudes
+  none.omega = 1;
+  const WallArrays w = transpiration_wall(g, none, 0.37);
+  b.set_wall_motion(w.area, w.vbn, w.centre);
+  for (int n = 0; n < 8; ++n) {
+    a.cycle();
+    b.cycle();
+  }
+  for (int l = 0; l < 3; ++l)
+    for (int q = 0; q < NVAR; ++q)
+      ASSERT_TRUE(a.level(l).blocks[0].W.c[q] == b.level(l).blocks[0].W.c[q]) << "level " << l;
+}
+
+TEST(Transpiration, UniformFlowThroughPlungingWall) {
+  // A straight channel whose walls both plunge with the velocity V: the uniform stream (U, V)
+  // satisfies q·n = q_b·n on the mean walls and must stay uniform, carrying the mass flux ρV·S0
+  // through them.
+  Grid g = bump_channel(16, 8, 0.0);
+  FlowParams fp;
+  fp.inf.rho = 1;
+  fp.inf.p = 1 / fp.gas.gamma;
+  const real V = 0.05;
+  fp.inf.q = {0.5, V, 0};
+  Multigrid mg(g, "channel", fp, RkParams{}, {2, 2});
+  std::vector<std::vector<Vec3>> area(g.patches.size()), centre(g.patches.size());
+  std::vector<std::vector<real>> vbn(g.patches.size());
+  const FlowBlock& b = mg.fine().blocks[0];
+  for (std::size_t p = 0; p < g.patches.size(); ++p) {
+    const BoundaryFaces& bf = mg.fine().boundaries[p];
+    if (bf.type != BcType::Wall) continue;
+    for (int f = 0; f < bf.view.count(); ++f) {
+      const Vec3 S = b.geo.face(1, bf.view.face(f % bf.view.nl, f / bf.view.nl));
+      area[p].push_back(S);
+      vbn[p].push_back(dot(Vec3{0, V, 0}, (bf.view.sign / norm(S)) * S));
+      centre[p].push_back(bf.centre[f]);
+    }
+  }
+  mg.set_wall_motion(area, vbn, centre);
+  for (int n = 0; n < 10; ++n) mg.cycle();
+  EXPECT_LE(max_deviation(mg, fp), 1e-12);
+}
+
+namespace {
+
+real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w) {
+  RkParams rk;
+  Multigrid mg(g, "c", fp, rk, {3, 2});
+  if (w) mg.set_wall_motion(w->area, w->vbn, w->centre);
+  SteadyParams sp;
+  sp.max_cycles = 400;
+  sp.residual_drop = 10;
+  const SteadyResult r =
+      run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+  EXPECT_GT(r.drop, 8);
+  return r.history.back().forces.CL;
+}
+
+}  // namespace
+
+TEST(Transpiration, RotationErrorIsSecondOrderInAngle) {
+  // Steady rotation by Δα (nose up): the transpiration wall on the unrotated grid against the
+  // exact rotation of the problem on the same grid, the free stream turned by Δα (C_L in its wind
+  // axes). Same grid, so only the wall condition differs: the error must fall as Δα². (Against a
+  // rotated grid the difference also holds the grid-orientation error O(Δα h^p), see
+  // docs/validation.md.)
+  const Grid base = gridgen::make_airfoil_cgrid(small_cgrid());
+  const real alpha = 1.0;
+  FlowParams fp;
+  fp.inf = freestream(0.5, alpha, 0, fp.gas);
+  std::vector<real> err;
+  const std::vector<real> angles = {0.5, 1.0, 2.0};
+  for (real deg : angles) {
+    PrescribedMotion m;
+    m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0 (to round-off)
+    m.pitch_amp = deg * std::numbers::pi / 180;
+    const WallArrays w = transpiration_wall(base, m, 1.0);
+    const real cl_tr = steady_cl(base, fp, &w);
+    FlowParams turned = fp;
+    turned.inf = freestream(0.5, alpha + deg, 0, fp.gas);
+    const real cl_exact = steady_cl(base, turned, nullptr);
+    err.push_back(std::abs(cl_tr - cl_exact));
+  }
+  const real p1 = std::log2(err[1] / err[0]), p2 = std::log2(err[2] / err[1]);
+  std::printf("CL error %.3e %.3e %.3e, observed orders %.2f %.2f\n", err[0], err[1], err[2], p1,
+              p2);
+  EXPECT_GT(p2, 1.7);
+  EXPECT_LT(p2, 2.5);
+}
+
+TEST(DualTime, Bdf2IsSecondOrder) {
+  // A pitching airfoil at M = 0.5: CL at a quarter period with 8, 16, 32 steps per period.
+  const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.5, 0.0, 0, fp.gas);
+  PrescribedMotion m;
+  m.omega = 2 * 0.2 * 0.5;  // k = 0.2
+  m.pitch_amp = 1.0 * std::numbers::pi / 180;
+  std::vector<real> cl;
+  for (int steps : {8, 16, 32}) {
+    Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
+    UnsteadyParams up;
+    up.steps_per_period = steps * 4;  // a quarter period in `steps` steps
+    up.inner_cycles = 200;
+    up.inner_drop = 7;
+    up.force_tol = 0;
+    UnsteadySolver s(mg, g, fp, ReferenceValues{}, m, up);
+    StepRecord r;
+    for (int n = 0; n < steps; ++n) r = s.step();
+    cl.push_back(r.forces.CL);
+  }
+  const real p = std::log2((cl[0] - cl[1]) / (cl[1] - cl[2]));
+  std::printf("CL(T/4) = %.8f %.8f %.8f, observed order %.2f\n", cl[0], cl[1], cl[2], p);
+  EXPECT_GT(p, 1.7);
+  EXPECT_LT(p, 2.5);
+}
