@@ -119,6 +119,10 @@ UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& h
   const int total = up_.steps_per_period * up_.periods;
   const int last_start = total - up_.steps_per_period;
   SurfaceHarmonics& h = res.harmonics;
+  h.points = wall_surface(mg_.fine(), fp_);  // positions and normals of the mean wall (t = 0)
+  h.mean.assign(h.points.size(), 0);
+  h.re.assign(h.points.size(), 0);
+  h.im.assign(h.points.size(), 0);
   for (int s = 0; s < total; ++s) {
     StepRecord rec = step();
     rec.seconds = std::chrono::duration<real>(std::chrono::steady_clock::now() - t0).count();
@@ -128,12 +132,6 @@ UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& h
     if (s >= last_start) {
       // Fourier sums over the last period (steps at t = (s+1)Δt cover one period exactly).
       const std::vector<SurfacePoint> pts = wall_surface(mg_.fine(), fp_);
-      if (h.mean.empty()) {
-        h.points = pts;
-        h.mean.assign(pts.size(), 0);
-        h.re.assign(pts.size(), 0);
-        h.im.assign(pts.size(), 0);
-      }
       const real N = up_.steps_per_period, ph = motion_.omega * rec.time;
       for (std::size_t p = 0; p < pts.size(); ++p) {
         h.mean[p] += pts[p].cp / N;

@@ -37,7 +37,7 @@ struct StepRecord {
 // Fourier sums of the wall Cp over the last complete period: Cp ≈ mean + re sin ωt + im cos ωt,
 // "re" in phase with the motion.
 struct SurfaceHarmonics {
-  std::vector<SurfacePoint> points;  // positions of the mean wall
+  std::vector<SurfacePoint> points;  // the mean wall (t = 0): positions, normals, steady Cp
   std::vector<real> mean, re, im;
 };
 

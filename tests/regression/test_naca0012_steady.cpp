@@ -43,14 +43,14 @@ TEST(Naca0012, NoLiftAtZeroIncidenceOnSymmetricGrid) {
 }
 
 // Stored values from `build/stillgrid run cases/naca0012_steady --set grid.ni=96 --set grid.nj=24
-// --set multigrid.levels=3 --set solver.max_cycles=300` (see docs/validation.md for the grid
-// study). Tolerances: the loads of a run converged by > 6 orders change by < 1e-6 with the thread
+// --set multigrid.levels=3 --set solver.max_cycles=300 --set solver.residual_drop=8` (2026-12-13;
+// see docs/validation.md for the grid study). Tolerances: the loads of a run converged by > 6 orders change by < 1e-6 with the thread
 // count and compiler reassociation; a change of the discretisation moves them by far more.
 TEST(Naca0012, SteadyTransonicRegression) {
   const Outcome r = run_case({"grid.ni=96", "grid.nj=24", "multigrid.levels=3", "solver.max_cycles=300",
                           "solver.residual_drop=8"});
   EXPECT_GT(r.result.drop, 6.0);
-  const real CL = 0, CD = 0, CM = 0;  // filled from the reference run
+  const real CL = 0.342018930, CD = 0.023053079, CM = -0.033348925;
   EXPECT_NEAR(r.forces.CL, CL, 1e-6);
   EXPECT_NEAR(r.forces.CD, CD, 1e-6);
   EXPECT_NEAR(r.forces.CM, CM, 1e-6);
