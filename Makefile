@@ -5,17 +5,30 @@ PACKAGES = g++ cmake make libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-
            nlohmann-json3-dev libcgns-dev libhdf5-dev libgtest-dev libbenchmark-dev \
            python3-matplotlib
 PYTHON = /usr/bin/python3
+# Hardening builds: `make sanitize` (ASan + UBSan, unit tests) and `make fuzz` (libFuzzer, clang).
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS = fuzz_case_toml fuzz_plot3d fuzz_cgns
+FUZZ_PACKAGES = clang libclang-rt-14-dev
+SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+                UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: deps build check demo validate bench clean format
+.PHONY: deps deps-fuzz build check demo validate bench sanitize fuzz clean format
+
+# $(call install_missing,<packages>): installs those of the Debian packages that are missing.
+define install_missing
+@missing=""; for p in $(1); do \
+  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+done; \
+if [ -n "$$missing" ]; then \
+  echo "installing:$$missing"; \
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+fi
+endef
 
 deps:
-	@missing=""; for p in $(PACKAGES); do \
-	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
-	done; \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$missing"; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
-	fi
+	$(call install_missing,$(PACKAGES))
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
@@ -34,8 +47,38 @@ validate: build
 bench: build
 	./$(BUILD)/stillgrid bench --json results/bench.json
 
+# Every target with -fsanitize=address,undefined (gcc); the unit tests run under both sanitizers.
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DSTILLGRID_SANITIZE=ON > /dev/null
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest -L unit --output-on-failure -j $(JOBS)
+
+deps-fuzz: deps
+	$(call install_missing,$(FUZZ_PACKAGES))
+
+# Each fuzz target for FUZZ_SECONDS on a scratch copy of its seed corpus (fuzz/corpus/<target>/
+# stays as it is); logs in $(FUZZ_BUILD)/<target>.log, crashing inputs in $(FUZZ_BUILD)/artifacts/.
+fuzz: deps-fuzz
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release \
+	  -DSTILLGRID_FUZZ=ON > /dev/null
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS)
+	@mkdir -p $(FUZZ_BUILD)/artifacts $(FUZZ_BUILD)/tmp
+	@for t in $(FUZZ_TARGETS); do \
+	  rm -rf $(FUZZ_BUILD)/corpus/$$t && mkdir -p $(FUZZ_BUILD)/corpus/$$t && \
+	  cp fuzz/corpus/$$t/* $(FUZZ_BUILD)/corpus/$$t/ && \
+	  echo "fuzzing $$t for $(FUZZ_SECONDS) s (log: $(FUZZ_BUILD)/$$t.log)"; \
+	  if OMP_NUM_THREADS=1 TMPDIR=$(FUZZ_BUILD)/tmp $(SANITIZER_ENV) \
+	     $(FUZZ_BUILD)/fuzz/$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	     -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t- \
+	     $(FUZZ_BUILD)/corpus/$$t > $(FUZZ_BUILD)/$$t.log 2>&1; then \
+	    grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done" $(FUZZ_BUILD)/$$t.log; \
+	  else \
+	    tail -n 60 $(FUZZ_BUILD)/$$t.log; echo "$$t: FAILED (see $(FUZZ_BUILD)/$$t.log)"; exit 1; \
+	  fi; \
+	done
+
 format:
 	clang-format -i $$(git ls-files '*.hpp' '*.cpp')
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

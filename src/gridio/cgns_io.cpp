@@ -264,6 +264,18 @@ std::string str(const cgsize_t r[6]) {
   return fmt::format("({},{},{})-({},{},{})", r[0], r[1], r[2], r[3], r[4], r[5]);
 }
 
+// A point range as stored must index the zone's nodes (1 .. cells + 1 per direction); it is
+// checked before any arithmetic on it, since the file may hold any int (INT_MIN - 1 overflows).
+void check_inside(const std::string& path, const Block& b, const cgsize_t r[6],
+                  const std::string& what) {
+  for (int d = 0; d < 3; ++d)
+    for (const cgsize_t v : {r[d], r[3 + d]})
+      if (v < 1 || v > cgsize_t(b.cells[d]) + 1)
+        input_error("{}: zone '{}': {} range {} lies outside the zone (nodes 1..{} x 1..{} x "
+                    "1..{})",
+                    path, b.name, what, str(r), b.cells.i + 1, b.cells.j + 1, b.cells.k + 1);
+}
+
 bool on_a_face(const Block& b, const FaceRange& r) {
   int fixed = 0;
   for (int d = 0; d < 3; ++d) {
@@ -434,6 +446,7 @@ struct Reader {
                     "supported)",
                     path, b.name, name, PointSetTypeName[ptset]);
       check(cg_boco_read(fn, base, z, bc, pnts, nullptr), path, what);
+      check_inside(path, b, pnts, fmt::format("BC '{}'", name));
       check(cg_boco_gridlocation_read(fn, base, z, bc, &loc), path, what);
       to_vertex_range(loc, pnts, b.name, name);
       char family[kMaxName + 1] = "";
@@ -486,6 +499,9 @@ struct Reader {
         input_error(
             "{}: zone '{}': connection '{}' names donor zone '{}', which is not in the file", path,
             zone, name, donor);
+      check_inside(path, g.blocks[block], range, fmt::format("connection '{}'", name));
+      check_inside(path, g.blocks[it->second], donor_range,
+                   fmt::format("connection '{}' donor", name));
       static constexpr int kAxes[3] = {1, 2, 3};
       const bool permutation =
           std::is_permutation(std::begin(t), std::end(t), std::begin(kAxes),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -65,7 +66,8 @@ Index3 checked_dims(const std::string& path, int b, std::int64_t ni, std::int64_
   if (ni < 2 || nj < 2 || nk < 2)
     input_error("{}: block {}: dimensions {} x {} x {}, expected at least 2 nodes per direction",
                 path, b + 1, ni, nj, nk);
-  if (double(ni) * double(nj) * double(nk) > 0x1p36)
+  constexpr std::int64_t kMaxDim = std::numeric_limits<int>::max();
+  if (ni > kMaxDim || nj > kMaxDim || nk > kMaxDim || double(ni) * double(nj) * double(nk) > 0x1p36)
     input_error("{}: block {}: dimensions {} x {} x {} are too large (corrupt header?)", path,
                 b + 1, ni, nj, nk);
   return {int(ni), int(nj), int(nk)};
@@ -86,6 +88,18 @@ template <class Value> void fill_block(Block& b, Value&& value) {
     b.nodes[p].y = value(n + p);
   for (std::size_t p = 0; p < n; ++p)
     b.nodes[p].z = value(2 * n + p);
+}
+
+// NaN or infinite coordinates (a damaged file, or bytes read as the wrong type) would pass into
+// the connection search and the metrics; they are an error naming the block and the node.
+void check_finite(const std::string& path, int b, const Block& block) {
+  const Index3 n = block.node_dims();
+  for (std::size_t p = 0; p < block.nodes.size(); ++p)
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(block.nodes[p][d]))
+        input_error("{}: block {}: node ({},{},{}) has {} = {}, expected a finite coordinate", path,
+                    b + 1, p % n.i, p / n.i % n.j, p / (std::size_t(n.i) * n.j), "xyz"[d],
+                    block.nodes[p][d]);
 }
 
 const char* precision_name(int bytes) {
@@ -109,6 +123,7 @@ Grid decode_binary(const std::string& path, const std::vector<Index3>& dims, std
       fill_block(block, [&](std::size_t v) { return load_f64(p + 8 * v); });
     else
       fill_block(block, [&](std::size_t v) { return real(load_f32(p + 4 * v)); });
+    check_finite(path, b, block);
     pos += 3 * n * bytes;
     g.blocks.push_back(std::move(block));
   }

@@ -1,0 +1,245 @@
+// Case files: every kind of bad input is one InputError whose message names the file, the key or
+// section and what was expected (malformed TOML, unknown keys, wrong types, out-of-range values,
+// bad --set overrides, grid files, [[grid.bc]] entries, missing case files).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/config.hpp"
+
+namespace sg {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The message of the InputError that f throws (printed, so that the test log shows every message
+// checked here), or a marker that none was thrown.
+template <class F> std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    std::printf("  message: %s\n", e.what());
+    return e.what();
+  }
+  return "(no InputError)";
+}
+
+std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  return error_of([&] { parse_case(text, "case.toml", overrides); });
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+bool one_line(const std::string& s) {
+  return s.find('\n') == std::string::npos;
+}
+
+TEST(Config, DefaultsAndAValidCase) {
+  const CaseConfig c = parse_case("name = \"x\"\n[flow]\nmach = 0.5\nalpha_deg = 2\n"
+                                  "[reference]\nmoment_point = [0.25, 0, 0]\n",
+                                  "case.toml");
+  EXPECT_EQ(c.name, "x");
+  EXPECT_EQ(c.flow.mach, 0.5);
+  EXPECT_EQ(c.flow.alpha_deg, 2.0); // an integer where a number is expected
+  EXPECT_EQ(c.grid.type, "naca");
+  // Integers and floats may be mixed in an array of numbers.
+  EXPECT_EQ(c.reference.moment_point[0], 0.25);
+  EXPECT_EQ(c.reference.moment_point[2], 0.0);
+}
+
+TEST(Config, MalformedTomlNamesFileLineAndColumn) {
+  std::string msg = parse_error("[flow]\nmach = 0.8\nalpha_deg = = 1\n");
+  EXPECT_TRUE(contains(msg, "case.toml:3:13: malformed TOML:")) << msg;
+  msg = parse_error("[flow\nmach = 0.8\n");
+  EXPECT_TRUE(contains(msg, "case.toml:1:6: malformed TOML:")) << msg;
+  msg = parse_error("[flow]\nmach = 0.8\nmach = 0.9\n");
+  EXPECT_TRUE(contains(msg, "case.toml:3:8: malformed TOML:")) << msg;
+  EXPECT_TRUE(contains(msg, "cannot redefine existing floating-point 'mach'")) << msg;
+  EXPECT_TRUE(one_line(msg)) << msg;
+}
+
+TEST(Config, UnknownKeyInEachSectionNamesSectionAndKey) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[grid]\nnii = 8\n", "unknown key 'grid.nii' (known keys in [grid]: "},
+      {"[flow]\nmahc = 0.8\n", "unknown key 'flow.mahc' (known keys in [flow]: "},
+      {"[numerics]\nk3 = 1\n", "unknown key 'numerics.k3' (known keys in [numerics]: "},
+      {"[solver]\ncfl_max = 1\n", "unknown key 'solver.cfl_max' (known keys in [solver]: "},
+      {"[multigrid]\nlevel = 2\n", "unknown key 'multigrid.level' (known keys in [multigrid]: "},
+      {"[reference]\nchord = 1\n", "unknown key 'reference.chord' (known keys in [reference]: "},
+      {"[output]\nplot = true\n", "unknown key 'output.plot' (known keys in [output]: "},
+      {"[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n[[grid.bc]]\nface = \"imin\"\n"
+       "type = \"wall\"\nkind = 1\n",
+       "unknown key 'grid.bc[1].kind' (known keys in [grid.bc[1]]: "},
+      {"[fluid]\nmach = 0.8\n", "unknown section [fluid] (known top-level names: "},
+      {"nmae = \"x\"\n", "unknown top-level key 'nmae' (expected name or the sections grid, "},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string msg = parse_error(text);
+    EXPECT_TRUE(contains(msg, "case.toml: " + expected)) << text << "\n" << msg;
+    EXPECT_TRUE(one_line(msg)) << msg;
+  }
+  // The known keys are listed.
+  const std::string flow = parse_error("[flow]\nmahc = 0.8\n");
+  for (const char* key : {"alpha_deg", "beta_deg", "gamma", "mach"})
+    EXPECT_TRUE(contains(flow.substr(flow.find("known keys")), key)) << flow;
+}
+
+TEST(Config, WrongTypeNamesKeyAndExpectedType) {
+  std::string msg = parse_error("[flow]\nmach = \"fast\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: flow.mach = 'fast' has the wrong type; expected a number"))
+      << msg;
+  msg = parse_error("[grid]\nni = 96.5\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.ni = 96.5 has the wrong type; expected an integer"))
+      << msg;
+  msg = parse_error("[output]\ncgns = 1\n");
+  EXPECT_TRUE(contains(msg, "case.toml: output.cgns = 1 has the wrong type; expected a boolean"))
+      << msg;
+  msg = parse_error("[grid]\nairfoil = 12\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.airfoil = 12 has the wrong type; expected a string"))
+      << msg;
+  msg = parse_error("[reference]\nmoment_point = [0.25, 0]\n");
+  EXPECT_TRUE(contains(msg, "case.toml: reference.moment_point = [ 0.25, 0 ] has the wrong type; "
+                            "expected an array of three numbers"))
+      << msg;
+  msg = parse_error("name = 5\n");
+  EXPECT_TRUE(contains(msg, "case.toml: name = 5 has the wrong type; expected a string")) << msg;
+  msg = parse_error("flow = 0.8\n");
+  EXPECT_TRUE(contains(msg, "case.toml: 'flow' must be a section [flow]")) << msg;
+  // A long or multi-line value is shown on one line, shortened.
+  msg = parse_error("[flow]\nmach = \"\"\"\nvery\nlong " + std::string(100, 'x') + "\"\"\"\n");
+  EXPECT_TRUE(one_line(msg)) << msg;
+  EXPECT_TRUE(contains(msg, "...")) << msg;
+}
+
+TEST(Config, OutOfRangeNamesKeyAndRange) {
+  std::string msg = parse_error("[flow]\nmach = 12\n");
+  EXPECT_TRUE(contains(msg, "case.toml: flow.mach = 12 is out of range; expected a value in "
+                            "[0.01, 10]"))
+      << msg;
+  msg = parse_error("[multigrid]\nlevels = 0\n");
+  EXPECT_TRUE(contains(msg, "case.toml: multigrid.levels = 0 is out of range; expected a value "
+                            "in [1, 8]"))
+      << msg;
+  msg = parse_error("[flow]\nmach = nan\n");
+  EXPECT_TRUE(contains(msg, "flow.mach = nan is out of range")) << msg;
+  // Range checks see the value as written, not after narrowing to int: 2^32 + 96 is not 96.
+  msg = parse_error("[grid]\nni = 4294967392\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.ni = 4294967392 is out of range; expected a value in "
+                            "[8, 65536]"))
+      << msg;
+  msg = parse_error("[numerics]\ndissipation = \"jst\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: numerics.dissipation = \"jst\" is not allowed; expected "
+                            "one of \"matrix\", \"scalar\""))
+      << msg;
+  msg = parse_error("[grid]\nni = 96\nn_wake = 48\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.n_wake = 48 leaves no cells on the airfoil")) << msg;
+}
+
+TEST(Config, SetOverrides) {
+  const CaseConfig c = parse_case("[flow]\nmach = 0.8\n", "case.toml",
+                                  {"flow.mach=0.5", "multigrid.cycle=V", "grid.airfoil=\"2412\""});
+  EXPECT_EQ(c.flow.mach, 0.5);
+  EXPECT_EQ(c.multigrid.cycle, "V"); // a bare word is a string
+  EXPECT_EQ(c.grid.airfoil, "2412");
+
+  // The value is TOML: 2412 is an integer, not the string the key needs.
+  std::string msg = parse_error("", {"grid.airfoil=2412"});
+  EXPECT_EQ(msg, "case.toml: grid.airfoil = 2412 has the wrong type; expected a string");
+  msg = parse_error("", {"flow.mach"});
+  EXPECT_EQ(msg, "--set flow.mach: expected section.key=value");
+  msg = parse_error("", {"=0.5"});
+  EXPECT_EQ(msg, "--set =0.5: expected section.key=value");
+  msg = parse_error("", {"mach=0.5"});
+  EXPECT_EQ(msg, "--set mach=0.5: expected a dotted key such as flow.mach");
+  msg = parse_error("[flow]\nmach = 0.8\n", {"flow.mach.x=1"});
+  EXPECT_EQ(msg, "--set flow.mach.x=1: 'mach' in case.toml is not a section");
+  // An override is checked like the file: unknown keys, types and ranges.
+  msg = parse_error("", {"flow.mahc=0.5"});
+  EXPECT_TRUE(contains(msg, "case.toml: unknown key 'flow.mahc'")) << msg;
+  msg = parse_error("", {"flow.mach=fast"});
+  EXPECT_TRUE(contains(msg, "case.toml: flow.mach = 'fast' has the wrong type")) << msg;
+  msg = parse_error("", {"flow.mach=20"});
+  EXPECT_TRUE(contains(msg, "case.toml: flow.mach = 20 is out of range")) << msg;
+}
+
+TEST(Config, GridFileTypesNeedAFile) {
+  std::string msg = parse_error("[grid]\ntype = \"plot3d\"\n");
+  EXPECT_EQ(msg, "case.toml: grid.type = \"plot3d\" needs grid.file");
+  msg = parse_error("[grid]\ntype = \"cgns\"\n");
+  EXPECT_EQ(msg, "case.toml: grid.type = \"cgns\" needs grid.file");
+  msg = parse_error("[grid]\ntype = \"su2\"\nfile = \"g.su2\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.type = \"su2\" is not allowed; expected one of "
+                            "\"naca\", \"plot3d\", \"cgns\""))
+      << msg;
+}
+
+TEST(Config, GridBcEntries) {
+  const std::string head = "[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n";
+  const CaseConfig c = parse_case(head + "[[grid.bc]]\nblock = 2\nface = \"jmin\"\n"
+                                         "type = \"wall\"\nname = \"airfoil\"\n"
+                                         "[[grid.bc]]\nface = \"imax\"\ntype = \"farfield\"\n",
+                                  "case.toml");
+  ASSERT_EQ(c.grid.bc.size(), 2u);
+  EXPECT_EQ(c.grid.bc[0].block, 2);
+  EXPECT_EQ(c.grid.bc[0].face, "jmin");
+  EXPECT_EQ(c.grid.bc[1].block, 1); // the default
+
+  std::string msg = parse_error(head + "[[grid.bc]]\nface = \"imin\"\ntype = \"wall\"\n"
+                                       "[[grid.bc]]\nface = \"left\"\ntype = \"wall\"\n");
+  EXPECT_EQ(msg, "case.toml: grid.bc[2].face = \"left\" is not allowed; expected one of \"imin\", "
+                 "\"imax\", \"jmin\", \"jmax\", \"kmin\", \"kmax\"");
+  msg = parse_error(head + "[[grid.bc]]\nface = \"imin\"\ntype = \"inflow\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.bc[1].type = \"inflow\" is not allowed; expected one "
+                            "of \"wall\", \"farfield\", \"symmetry\""))
+      << msg;
+  msg = parse_error(head + "[[grid.bc]]\ntype = \"wall\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: [[grid.bc]] entry 1 has no 'face'")) << msg;
+  msg = parse_error(head + "[[grid.bc]]\nblock = 0\nface = \"imin\"\ntype = \"wall\"\n");
+  EXPECT_TRUE(contains(msg, "case.toml: grid.bc[1].block = 0 is out of range")) << msg;
+  msg = parse_error("[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\nbc = \"walls\"\n");
+  EXPECT_EQ(msg, "case.toml: grid.bc must be an array of tables [[grid.bc]]");
+}
+
+class CaseFiles : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("sg_config_{}_{}",
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CaseFiles, MissingCaseFile) {
+  const std::string none = (dir_ / "none").string();
+  std::string msg = error_of([&] { load_case(none); });
+  EXPECT_EQ(msg, none + ": cannot open the case file (expected a case directory with case.toml "
+                        "or a .toml file)");
+  // A directory without case.toml names the file it looked for.
+  msg = error_of([&] { load_case(dir_.string()); });
+  EXPECT_TRUE(contains(msg, (dir_ / "case.toml").string() + ": cannot open the case file")) << msg;
+}
+
+TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
+  fs::create_directories(dir_ / "wing");
+  std::ofstream(dir_ / "wing" / "case.toml") << "[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n";
+  const CaseConfig c = load_case((dir_ / "wing").string());
+  EXPECT_EQ(c.name, "wing");
+  EXPECT_EQ(c.grid.file, (dir_ / "wing" / "g.x").string());
+  // Errors in a loaded file name its path.
+  std::ofstream(dir_ / "wing" / "case.toml") << "[flow]\nmach = -1\n";
+  const std::string msg = error_of([&] { load_case((dir_ / "wing").string()); });
+  EXPECT_TRUE(contains(msg, (dir_ / "wing" / "case.toml").string() + ": flow.mach = -1 is out of "
+                                                                     "range"))
+      << msg;
+}
+
+} // namespace
+} // namespace sg
