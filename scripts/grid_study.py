@@ -24,8 +24,14 @@ CASES = {
 def run(case, grid, out, extra):
     ni, nj = grid
     d = out / f"{case}_{ni}x{nj}"
+    if (d / "summary.json").exists() and "--rerun" not in sys.argv:
+        return json.loads((d / "summary.json").read_text())
+    # As many multigrid levels as the grid allows, up to 5 (the wake cut needs them on fine grids).
+    levels = 1
+    while levels < 5 and nj % (2 ** levels) == 0 and ni % (2 ** levels) == 0:
+        levels += 1
     args = ["build/stillgrid", "run", "cases/naca0012_steady", "--output", str(d), "-q",
-            "--set", f"grid.ni={ni}", "--set", f"grid.nj={nj}",
+            "--set", f"grid.ni={ni}", "--set", f"grid.nj={nj}", "--set", f"multigrid.levels={levels}",
             "--set", "solver.max_cycles=3000", "--set", "solver.residual_drop=10"]
     for s in CASES[case] + extra:
         args += ["--set", s]
@@ -49,6 +55,7 @@ def main():
     ap.add_argument("--out", default="results/grid_study")
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--set", action="append", default=[], help="extra case overrides")
+    ap.add_argument("--rerun", action="store_true", help="rerun grids that already have results")
     a = ap.parse_args()
     grids = [tuple(int(v) for v in g.split("x")) for g in a.grids.split(",")]
     out = Path(a.out)

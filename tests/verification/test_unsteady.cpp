@@ -177,19 +177,20 @@ real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w) {
 
 }  // namespace
 
-TEST(Transpiration, RotationErrorIsSecondOrderInAngle) {
+TEST(Transpiration, RotationAgainstExactRotation) {
   // Steady rotation by Δα (nose up): the transpiration wall on the unrotated grid against the
-  // exact rotation of the problem on the same grid, the free stream turned by Δα (C_L in its wind
-  // axes). Same grid, so only the wall condition differs: the error must fall as Δα². (Against a
-  // rotated grid the difference also holds the grid-orientation error O(Δα h^p), see
-  // docs/validation.md.)
-  const Grid base = gridgen::make_airfoil_cgrid(small_cgrid());
-  const real alpha = 1.0;
-  FlowParams fp;
-  fp.inf = freestream(0.5, alpha, 0, fp.gas);
-  std::vector<real> err;
-  const std::vector<real> angles = {0.5, 1.0, 2.0};
-  for (real deg : angles) {
+  // exact rotation of the problem on the same grid (free stream turned by Δα, C_L in its wind
+  // axes), so only the wall condition differs. Measured (docs/validation.md): the C_L error is
+  // first order in Δα — the first-order Taylor expansion drops (d·∇)q, which grows with the
+  // thickness — about 5 % of the lift increment for NACA 0012 and under 1 % for NACA 0004 on this
+  // grid. These bounds guard that behaviour; the observed order is printed.
+  auto relative_error = [](const std::string& airfoil, real deg) {
+    gridgen::CGridSpec spec = small_cgrid();
+    spec.airfoil = airfoil;
+    const Grid base = gridgen::make_airfoil_cgrid(spec);
+    const real alpha = 1.0;
+    FlowParams fp;
+    fp.inf = freestream(0.5, alpha, 0, fp.gas);
     PrescribedMotion m;
     m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0 (to round-off)
     m.pitch_amp = deg * std::numbers::pi / 180;
@@ -198,30 +199,41 @@ TEST(Transpiration, RotationErrorIsSecondOrderInAngle) {
     FlowParams turned = fp;
     turned.inf = freestream(0.5, alpha + deg, 0, fp.gas);
     const real cl_exact = steady_cl(base, turned, nullptr);
-    err.push_back(std::abs(cl_tr - cl_exact));
-  }
-  const real p1 = std::log2(err[1] / err[0]), p2 = std::log2(err[2] / err[1]);
-  std::printf("CL error %.3e %.3e %.3e, observed orders %.2f %.2f\n", err[0], err[1], err[2], p1,
-              p2);
-  EXPECT_GT(p2, 1.7);
-  EXPECT_LT(p2, 2.5);
+    const real cl0 = steady_cl(base, fp, nullptr);
+    return (cl_tr - cl_exact) / (cl_exact - cl0);
+  };
+  const real e05 = relative_error("0012", 0.5), e1 = relative_error("0012", 1.0);
+  const real thin = relative_error("0004", 1.0);
+  std::printf("relative C_L error: 0012 %.4f (0.5 deg) %.4f (1 deg), 0004 %.4f (1 deg); order %.2f\n",
+              e05, e1, thin, 1 + std::log2(e1 / e05));
+  EXPECT_LT(std::abs(e05), 0.08);
+  EXPECT_LT(std::abs(e1), 0.08);
+  EXPECT_LT(std::abs(thin), 0.015);
+  EXPECT_LT(std::abs(thin), 0.5 * std::abs(e1));  // the error grows with the thickness
 }
 
 TEST(DualTime, Bdf2IsSecondOrder) {
-  // A pitching airfoil at M = 0.5: CL at a quarter period with 8, 16, 32 steps per period.
+  // A plunging airfoil at M = 0.5, α = 2°, h = −h₀ cos ωt: it starts at rest (ḣ(0) = 0) from the
+  // steady flow, so the solution is smooth in time from t = 0 (a pitch started at full rate is
+  // not, and shows order reduction). C_L at a quarter period with 8, 16, 32 steps.
   const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
   FlowParams fp;
-  fp.inf = freestream(0.5, 0.0, 0, fp.gas);
+  fp.inf = freestream(0.5, 2.0, 0, fp.gas);
   PrescribedMotion m;
   m.omega = 2 * 0.2 * 0.5;  // k = 0.2
-  m.pitch_amp = 1.0 * std::numbers::pi / 180;
+  m.plunge_amp = 0.05;
+  m.plunge_phase = -std::numbers::pi / 2;
   std::vector<real> cl;
   for (int steps : {8, 16, 32}) {
     Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
+    SteadyParams sp;
+    sp.max_cycles = 400;
+    sp.residual_drop = 11;
+    run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
     UnsteadyParams up;
     up.steps_per_period = steps * 4;  // a quarter period in `steps` steps
     up.inner_cycles = 200;
-    up.inner_drop = 7;
+    up.inner_drop = 8;
     up.force_tol = 0;
     UnsteadySolver s(mg, g, fp, ReferenceValues{}, m, up);
     StepRecord r;
@@ -229,7 +241,7 @@ TEST(DualTime, Bdf2IsSecondOrder) {
     cl.push_back(r.forces.CL);
   }
   const real p = std::log2((cl[0] - cl[1]) / (cl[1] - cl[2]));
-  std::printf("CL(T/4) = %.8f %.8f %.8f, observed order %.2f\n", cl[0], cl[1], cl[2], p);
+  std::printf("CL(T/4) = %.9f %.9f %.9f, observed order %.2f\n", cl[0], cl[1], cl[2], p);
   EXPECT_GT(p, 1.7);
   EXPECT_LT(p, 2.5);
 }
