@@ -50,7 +50,8 @@ struct Zone {
   cgsize_t cells[3];
 };
 
-template <class T, std::size_t N> T pick(FuzzedDataProvider& in, const T (&table)[N]) {
+template <class T, std::size_t N>
+T pick(FuzzedDataProvider& in, const T (&table)[N]) {
   return table[in.ConsumeIntegralInRange<std::size_t>(0, N - 1)];
 }
 
@@ -66,11 +67,9 @@ void consume_range(FuzzedDataProvider& in, const Zone& z, cgsize_t r[6]) {
     }
     r[d] = r[3 + d] = side % 2 ? z.cells[d] + 1 : 1;
   } else if (mode == 2) {
-    for (int e = 0; e < 6; ++e)
-      r[e] = in.ConsumeIntegralInRange<cgsize_t>(-1, 6);
+    for (int e = 0; e < 6; ++e) r[e] = in.ConsumeIntegralInRange<cgsize_t>(-1, 6);
   } else {
-    for (int e = 0; e < 6; ++e)
-      r[e] = in.ConsumeIntegral<cgsize_t>();
+    for (int e = 0; e < 6; ++e) r[e] = in.ConsumeIntegral<cgsize_t>();
   }
 }
 
@@ -81,13 +80,11 @@ void write_file(FuzzedDataProvider& in, const std::string& path) {
     std::abort();
   auto write = [&] {
     const int cell_dim = in.ConsumeIntegralInRange(0, 15) == 0 ? 2 : 3;
-    if (cg_base_write(fn, "Base", cell_dim, 3, &base) != CG_OK)
-      return;
+    if (cg_base_write(fn, "Base", cell_dim, 3, &base) != CG_OK) return;
     const int nfam = in.ConsumeIntegralInRange(0, 3);
     for (int f = 0; f < nfam; ++f) {
       int fam = 0, fambc = 0;
-      if (cg_family_write(fn, base, kFamilies[f], &fam) != CG_OK)
-        return;
+      if (cg_family_write(fn, base, kFamilies[f], &fam) != CG_OK) return;
       if (in.ConsumeBool() &&
           cg_fambc_write(fn, base, fam, "FamBC", pick(in, kBcTypes), &fambc) != CG_OK)
         return;
@@ -112,8 +109,7 @@ void write_file(FuzzedDataProvider& in, const std::string& path) {
         return;
       const std::size_t n = std::size_t(size[0] * size[1] * size[2]);
       std::vector<double> x[3];
-      for (auto& c : x)
-        c.resize(n);
+      for (auto& c : x) c.resize(n);
       for (cgsize_t k = 0; k <= nk; ++k)
         for (cgsize_t j = 0; j <= nj; ++j)
           for (cgsize_t i = 0; i <= zone.cells[0]; ++i) {
@@ -173,8 +169,7 @@ void write_file(FuzzedDataProvider& in, const std::string& path) {
       } else {
         consume_range(in, zones[z], range);
         consume_range(in, zones[d < int(zones.size()) ? d : z], donor_range);
-        for (int& v : t)
-          v = in.ConsumeIntegralInRange(-4, 4);
+        for (int& v : t) v = in.ConsumeIntegralInRange(-4, 4);
       }
       int id = 0;
       const std::string name = fmt::format("conn{}", c + 1);
@@ -191,11 +186,10 @@ void write_file(FuzzedDataProvider& in, const std::string& path) {
     }
   };
   write();
-  if (cg_close(fn) != CG_OK)
-    std::abort();
+  if (cg_close(fn) != CG_OK) std::abort();
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   FuzzedDataProvider in(data, size);

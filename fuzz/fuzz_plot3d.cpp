@@ -40,14 +40,13 @@ void add_farfield_patches(sg::Grid& g) {
     }
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   {
     std::ofstream out(scratch_file(), std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
-    if (!out)
-      std::abort();
+    if (!out) std::abort();
   }
   sg::Grid g;
   try {

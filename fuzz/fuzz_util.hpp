@@ -10,14 +10,12 @@ namespace sg::fuzz {
 
 inline void report(const char* stage, const InputError& e) {
   static const bool verbose = std::getenv("SG_FUZZ_VERBOSE") != nullptr;
-  if (verbose)
-    std::fprintf(stderr, "%s: InputError: %s\n", stage, e.what());
+  if (verbose) std::fprintf(stderr, "%s: InputError: %s\n", stage, e.what());
 }
 
 inline void report_ok(const char* stage) {
   static const bool verbose = std::getenv("SG_FUZZ_VERBOSE") != nullptr;
-  if (verbose)
-    std::fprintf(stderr, "%s: ok\n", stage);
+  if (verbose) std::fprintf(stderr, "%s: ok\n", stage);
 }
 
-} // namespace sg::fuzz
+}  // namespace sg::fuzz

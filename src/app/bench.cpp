@@ -29,7 +29,9 @@ using Clock = std::chrono::steady_clock;
 
 // The number of threads of the dispatcher's parallel loops. par:: only reports it; the bench is the
 // one place that changes it, to time one thread against all of them.
-void set_threads(int n) { omp_set_num_threads(n); }
+void set_threads(int n) {
+  omp_set_num_threads(n);
+}
 
 // CPU time of the calling thread. With one thread it is the solver's own time, free of the time
 // the thread spent descheduled, so it stays meaningful on a machine shared with other work.
@@ -87,11 +89,11 @@ class Triad {
     const double* __restrict b = b_.get();
     const double* __restrict c = c_.get();
     const double t = best_seconds(reps, [&] {
-      over([&](long lo, long hi) {
-        for (long i = lo; i < hi; ++i) a[i] = b[i] + s * c[i];
-      });
-      benchmark::ClobberMemory();
-    }).wall;
+                       over([&](long lo, long hi) {
+                         for (long i = lo; i < hi; ++i) a[i] = b[i] + s * c[i];
+                       });
+                       benchmark::ClobberMemory();
+                     }).wall;
     if (a[kElements / 2] != 7) throw std::logic_error("triad: wrong result");
     return double(kBytesPerElement) * kElements / t * 1e-9;
   }
@@ -191,21 +193,21 @@ void restore(Level& lv, const std::vector<Field>& s) {
 // ÷, √, |·|, max and pow one flop each (pow and ÷ cost far more cycles than one).
 struct LoopCost {
   std::string loop;
-  double extent;  // loop points per interior cell (ghost layers and the extra face included)
+  double extent;      // loop points per interior cell (ghost layers and the extra face included)
   int reads, writes;  // distinct double arrays
   double flops;       // per loop point
   double bytes_per_cell() const { return extent * 8.0 * (reads + writes); }
 };
 
 // Flops per loop point, counted from the source.
-constexpr double kPressureFlops = 9;       // p = (γ−1)(E − ½|m|²/ρ)
-constexpr double kPrimitiveFlops = 13;     // to_primitive
-constexpr double kRadiusFlops = 23;        // ½(S_c + S_c+s): 6; |q·S| + c|S|: 17
-constexpr double kScalingFlops = 3;        // per pair d ≠ e: (λ_e/λ_d)^σ and the sum
-constexpr double kConvectiveFlops = 46;    // two projected fluxes (18 each), ½(F_L + F_R)
-constexpr double kJstFlops = 55;           // two pressure sensors (8 each), ε₂ΔW − ε₄Δ³W (39)
-constexpr double kScalarFlops = 9;         // face λφ and its product with the difference
-constexpr double kMatrixFlops = 128;       // face average, |A|X with limiters (111), φ
+constexpr double kPressureFlops = 9;     // p = (γ−1)(E − ½|m|²/ρ)
+constexpr double kPrimitiveFlops = 13;   // to_primitive
+constexpr double kRadiusFlops = 23;      // ½(S_c + S_c+s): 6; |q·S| + c|S|: 17
+constexpr double kScalingFlops = 3;      // per pair d ≠ e: (λ_e/λ_d)^σ and the sum
+constexpr double kConvectiveFlops = 46;  // two projected fluxes (18 each), ½(F_L + F_R)
+constexpr double kJstFlops = 55;      // two pressure sensors (8 each), ε₂ΔW − ε₄Δ³W (39)
+constexpr double kScalarFlops = 9;    // face λφ and its product with the difference
+constexpr double kMatrixFlops = 128;  // face average, |A|X with limiters (111), φ
 
 std::vector<LoopCost> residual_loops(const Layout& L, const std::array<bool, 3>& active,
                                      bool matrix) {
@@ -225,8 +227,7 @@ std::vector<LoopCost> residual_loops(const Layout& L, const std::array<bool, 3>&
     const std::string dn(1, "ijk"[d]);
     // Face fluxes: S_d (3), W (5), p; matrix: φ_d; scalar: λ_d and φ_d. Write Fc and Fd (5 + 5).
     v.push_back({"face fluxes " + dn, L.faces(d).count() / cells, 3 + NVAR + 1 + (matrix ? 1 : 2),
-                 2 * NVAR,
-                 kConvectiveFlops + kJstFlops + (matrix ? kMatrixFlops : kScalarFlops)});
+                 2 * NVAR, kConvectiveFlops + kJstFlops + (matrix ? kMatrixFlops : kScalarFlops)});
     // Accumulation of Fc into Rc and of Fd into R (scratch): F(c + s) − F(c), added to R unless
     // this is the first direction.
     for (const char* what : {"accumulate Rc ", "accumulate D "})
@@ -273,7 +274,9 @@ Timings time_solver(Multigrid& mg, const FlowParams& fp, const FlowParams& fp_sc
   set_threads(threads);
   Level& lv = mg.fine();
   const double ns = 1e9 / double(lv.cells);
-  auto per_cell = [&](Seconds s, double share) { return Seconds{ns * s.wall / share, ns * s.cpu / share}; };
+  auto per_cell = [&](Seconds s, double share) {
+    return Seconds{ns * s.wall / share, ns * s.cpu / share};
+  };
   Timings t;
   t.residual = per_cell(best_seconds(8, [&] { evaluate_residual(lv, fp); }), 1);
   t.residual_scalar = per_cell(best_seconds(4, [&] { evaluate_residual(lv, fp_scalar); }), 1);
@@ -290,8 +293,8 @@ Timings time_solver(Multigrid& mg, const FlowParams& fp, const FlowParams& fp_sc
 
 struct Comparison {
   bool identical = true;
-  long differing = 0;   // values that differ
-  double max_abs = 0;   // largest difference
+  long differing = 0;  // values that differ
+  double max_abs = 0;  // largest difference
 };
 
 Comparison compare(const std::vector<Field>& a, const std::vector<Field>& b) {
@@ -419,9 +422,9 @@ void register_kernel(const std::string& name, KernelContext& ctx, int all,
           kernel();
         }
         st.SetItemsProcessed(st.iterations() * ctx.cells);
-        st.counters["time_per_cell"] = benchmark::Counter(
-            double(ctx.cells), benchmark::Counter::kIsIterationInvariantRate |
-                                   benchmark::Counter::kInvert);
+        st.counters["time_per_cell"] =
+            benchmark::Counter(double(ctx.cells), benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
       });
   bm->ArgName("threads")->Arg(1);
   if (all > 1) bm->Arg(all);
@@ -446,14 +449,21 @@ int run_kernels(const BenchOptions& o, int n, int all) {
       for (long c = 0; c < b.lay().size; ++c) b.R.c[q][c] = b.Rc.c[q][c] - b.Rd.c[q][c];
 
   const FlowParams &fp = ctx.fp, &fps = ctx.fp_scalar;
-  register_kernel("fill_ghosts", ctx, all, [&] { fill_ghosts(lv, fp); }, false);
-  register_kernel("spectral_radii", ctx, all, [&] { spectral_radii(lv, fp); }, false);
-  register_kernel("residual/convective", ctx, all, [&] { residual(lv, fp, false, 0.0); }, false);
-  register_kernel("residual/scalar", ctx, all, [&] { residual(lv, fps, true, 1.0); }, false);
-  register_kernel("residual/matrix", ctx, all, [&] { residual(lv, fp, true, 1.0); }, false);
+  register_kernel(
+      "fill_ghosts", ctx, all, [&] { fill_ghosts(lv, fp); }, false);
+  register_kernel(
+      "spectral_radii", ctx, all, [&] { spectral_radii(lv, fp); }, false);
+  register_kernel(
+      "residual/convective", ctx, all, [&] { residual(lv, fp, false, 0.0); }, false);
+  register_kernel(
+      "residual/scalar", ctx, all, [&] { residual(lv, fps, true, 1.0); }, false);
+  register_kernel(
+      "residual/matrix", ctx, all, [&] { residual(lv, fp, true, 1.0); }, false);
   // Smoothing R in place again and again costs the same as smoothing it once.
-  register_kernel("smooth_residual", ctx, all, [&] { smooth_residual(lv, ctx.rk); }, false);
-  register_kernel("rk_cycle", ctx, all, [&] { rk_cycle(lv, fp, ctx.rk); }, true);
+  register_kernel(
+      "smooth_residual", ctx, all, [&] { smooth_residual(lv, ctx.rk); }, false);
+  register_kernel(
+      "rk_cycle", ctx, all, [&] { rk_cycle(lv, fp, ctx.rk); }, true);
 
   std::vector<std::string> args{"stillgrid bench --kernels"};
   args.insert(args.end(), o.benchmark_args.begin(), o.benchmark_args.end());
@@ -476,9 +486,9 @@ int run_kernels(const BenchOptions& o, int n, int all) {
 void print_table(const nlohmann::json& j, const ResidualModel& m) {
   const int threads = j["threads"];
   const std::string all = fmt::format("{} thread{}", threads, threads == 1 ? "" : "s");
-  fmt::print("stillgrid bench: {} ({} logical CPUs), {}, built for {}\n", j["cpu"].get<std::string>(),
-             j["logical_cpus"].get<int>(), j["compiler"].get<std::string>(),
-             j["compiled_isa"].get<std::string>());
+  fmt::print("stillgrid bench: {} ({} logical CPUs), {}, built for {}\n",
+             j["cpu"].get<std::string>(), j["logical_cpus"].get<int>(),
+             j["compiler"].get<std::string>(), j["compiled_isa"].get<std::string>());
   fmt::print("block {}³ = {} cells (curvilinear box, wall + far field), {} dissipation, {}\n",
              j["block_cells_per_direction"].get<int>(), j["cells"].get<long>(),
              j["dissipation"].get<std::string>(), j["date"].get<std::string>());
@@ -511,13 +521,14 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
              j["residual_flops_per_cell"].get<double>());
   fmt::print("  {:<26} {:>7.1f} B/cell (W, S of active directions, V in; R out)\n", "minimal",
              j["residual_bytes_per_cell_minimal"].get<double>());
-  fmt::print("  roofline bound (minimal bytes / triad, {}): {:.2f} ns/cell; measured residual is "
-             "{:.1f}x it (target <= 3)\n",
-             all, j["roofline_ns_per_cell"].get<double>(),
-             j["residual_over_roofline"].get<double>());
+  fmt::print(
+      "  roofline bound (minimal bytes / triad, {}): {:.2f} ns/cell; measured residual is "
+      "{:.1f}x it (target <= 3)\n",
+      all, j["roofline_ns_per_cell"].get<double>(), j["residual_over_roofline"].get<double>());
   fmt::print("  implementation bytes / triad ({}): {:.2f} ns/cell\n\n", all,
              j["model_bytes_ns_per_cell"].get<double>());
-  fmt::print("memory per cell (3-level multigrid): {:.0f} B\n", j["memory_bytes_per_cell"].get<double>());
+  fmt::print("memory per cell (3-level multigrid): {:.0f} B\n",
+             j["memory_bytes_per_cell"].get<double>());
   fmt::print("1 vs {}: bit identical: {} (RK cycles: {}, W-cycle: {})\n", all,
              j["bit_identical_threads"].get<bool>(), j["bit_identical_rk"].get<bool>(),
              j["bit_identical_wcycle"].get<bool>());
@@ -592,8 +603,9 @@ int run_bench(const BenchOptions& o) {
   j["triad_GBps"] = triad_all;
   j["triad_GBps_1thread"] = triad_1;
   j["triad_bytes_per_array"] = Triad::kElements * 8;
-  j["triad_note"] = "a = b + s*c, 3 arrays of 2^25 doubles, best of 10; 24 bytes per element "
-                    "(write-allocate not counted)";
+  j["triad_note"] =
+      "a = b + s*c, 3 arrays of 2^25 doubles, best of 10; 24 bytes per element "
+      "(write-allocate not counted)";
   j["residual_bytes_per_cell_model"] = model.bytes;
   j["residual_bytes_per_cell_minimal"] = model.minimal_bytes;
   j["residual_flops_per_cell"] = model.flops;
@@ -615,8 +627,9 @@ int run_bench(const BenchOptions& o) {
   j["wcycle_ns_per_cell"] = t_all.wcycle.wall;
   j["wcycle_ns_per_cell_1thread"] = t_1.wcycle.wall;
   j["wcycle_cpu_ns_per_cell_1thread"] = t_1.wcycle.cpu;
-  j["timing_note"] = "best of several repetitions after a warm-up; *_ns_per_cell wall time, "
-                     "*_cpu_ns_per_cell_1thread CPU time of the one thread (robust to other load)";
+  j["timing_note"] =
+      "best of several repetitions after a warm-up; *_ns_per_cell wall time, "
+      "*_cpu_ns_per_cell_1thread CPU time of the one thread (robust to other load)";
   j["wcycle_note"] = "Multigrid::cycle(), 3 levels, gamma = 2, per fine cell";
   j["memory_bytes_per_cell"] = double(mg.memory_bytes()) / double(lv.cells);
   j["bit_identical_threads"] = tc.rk.identical && tc.wcycle.identical;
@@ -630,8 +643,11 @@ int run_bench(const BenchOptions& o) {
   j["state_after_bench"] = state;
   nlohmann::json loops = nlohmann::json::array();
   for (const auto& l : model.loops)
-    loops.push_back({{"loop", l.loop}, {"points_per_cell", l.extent}, {"arrays_read", l.reads},
-                     {"arrays_written", l.writes}, {"bytes_per_cell", l.bytes_per_cell()},
+    loops.push_back({{"loop", l.loop},
+                     {"points_per_cell", l.extent},
+                     {"arrays_read", l.reads},
+                     {"arrays_written", l.writes},
+                     {"bytes_per_cell", l.bytes_per_cell()},
                      {"flops_per_cell", l.extent * l.flops}});
   j["residual_model"] = {
       {"evaluation", "fill_ghosts + spectral_radii + residual(dissipation, beta = 1)"},

@@ -9,8 +9,8 @@
 namespace sg::app {
 
 struct BenchOptions {
-  std::string json;     // also write the figures to this file ("" = table only)
-  int cells = 0;        // cells per direction of the cubic test block (0: 100, or 64 for kernels)
+  std::string json;      // also write the figures to this file ("" = table only)
+  int cells = 0;         // cells per direction of the cubic test block (0: 100, or 64 for kernels)
   bool kernels = false;  // run the Google Benchmark kernel suite instead
   std::vector<std::string> benchmark_args;  // passed on to benchmark::Initialize (--kernels)
 };

@@ -1,6 +1,6 @@
 // stillgrid command line: run a case, benchmark the kernels.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "app/bench.hpp"
 #include "app/run.hpp"
@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
   auto* bench = app.add_subcommand(
       "bench", "measure bandwidth and the residual, RK-stage and W-cycle cost per cell");
   bench->add_option("--json", bo.json, "also write the figures to this JSON file");
-  bench->add_option("--cells", bo.cells, "cells per direction of the test block (100; 64 with --kernels)");
-  bench->add_flag("--kernels", bo.kernels, "Google Benchmark kernel suite; other arguments go to it");
+  bench->add_option("--cells", bo.cells,
+                    "cells per direction of the test block (100; 64 with --kernels)");
+  bench->add_flag("--kernels", bo.kernels,
+                  "Google Benchmark kernel suite; other arguments go to it");
   bench->allow_extras();
 
   CLI11_PARSE(app, argc, argv);

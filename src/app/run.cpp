@@ -1,9 +1,9 @@
 #include "app/run.hpp"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -46,8 +46,7 @@ class Monitor {
 namespace {
 
 // Mean and amplitude (half the peak-to-peak) of a series over its last `n` entries.
-std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n,
-                                     real Forces::*coef) {
+std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n, real Forces::*coef) {
   real lo = 1e300, hi = -1e300, sum = 0;
   for (std::size_t k = st.size() - n; k < st.size(); ++k) {
     const real v = st[k].forces.*coef;
@@ -65,20 +64,21 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   const UnsteadyParams& up = c.time.params;
   UnsteadySolver solver(mg, grid, fp, ref, motion, up);
   if (!quiet)
-    fmt::print("unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
-               "at most {} inner cycles\n",
-               up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
-               c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods,
-               up.inner_cycles);
+    fmt::print(
+        "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
+        "at most {} inner cycles\n",
+        up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
+        c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods, up.inner_cycles);
   const int total = up.steps_per_period * up.periods;
   UnsteadyResult r = solver.run([&](const StepRecord& st, const UnsteadyParams&) {
     if (quiet) return;
     if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
     const real remain = st.seconds / st.step * (total - st.step);
-    fmt::print("step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
-               "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
-               st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner,
-               st.inner_drop, st.seconds, remain);
+    fmt::print(
+        "step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
+        "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
+        st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner, st.inner_drop,
+        st.seconds, remain);
     std::fflush(stdout);
   });
   std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
@@ -90,8 +90,8 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   const SurfaceHarmonics& hm = r.harmonics;
   std::string cp = "x,y,z,nx,ny,Cp_mean,Cp_re,Cp_im\n";
   for (std::size_t p = 0; p < hm.points.size(); ++p)
-    cp += fmt::format("{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f}\n",
-                      hm.points[p].x.x, hm.points[p].x.y, hm.points[p].x.z, hm.points[p].normal.x,
+    cp += fmt::format("{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f}\n", hm.points[p].x.x,
+                      hm.points[p].x.y, hm.points[p].x.z, hm.points[p].normal.x,
                       hm.points[p].normal.y, hm.mean[p], hm.re[p], hm.im[p]);
   write_file_atomic(out + "/cp_harmonics.csv", cp);
   const int n = up.steps_per_period;
@@ -100,7 +100,8 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   // Periodicity: change of CL over one period, relative to the CL amplitude.
   real worst = 0;
   for (int k = int(r.steps.size()) - n; k < int(r.steps.size()); ++k)
-    if (k - n >= 0) worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
+    if (k - n >= 0)
+      worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
   s["unsteady"] = true;
   s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
   s["periods"] = up.periods;
@@ -119,9 +120,10 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   for (const auto& st : r.steps) inner += st.inner;
   s["mean_inner_cycles"] = inner / r.steps.size();
   if (!quiet)
-    fmt::print("unsteady: CL = {:.5f} ± {:.5f}, CM = {:.5f} ± {:.5f} over the last period; "
-               "period-to-period CL change {:.2f}% of the amplitude; {:.1f} s per period\n",
-               clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / up.periods);
+    fmt::print(
+        "unsteady: CL = {:.5f} ± {:.5f}, CM = {:.5f} ± {:.5f} over the last period; "
+        "period-to-period CL change {:.2f}% of the amplitude; {:.1f} s per period\n",
+        clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / up.periods);
   return 0;
 }
 
@@ -139,18 +141,20 @@ int run_case(const RunOptions& o) {
   Multigrid mg(grid, source, fp, c.rk, {c.multigrid.levels, c.multigrid.cycle == "W" ? 2 : 1});
   mg.set_reference(ref);
   if (!o.quiet)
-    fmt::print("stillgrid: case {} — {} blocks, {} cells, M = {}, alpha = {} deg, {} level(s), "
-               "{} thread(s)\n",
-               c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg,
-               mg.levels(), par::threads());
+    fmt::print(
+        "stillgrid: case {} — {} blocks, {} cells, M = {}, alpha = {} deg, {} level(s), "
+        "{} thread(s)\n",
+        c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
+        par::threads());
 
   Monitor monitor(c.output.monitor_every, o.quiet);
   SteadyResult res;
   std::string failure;
   int code = 0;
   try {
-    res = run_steady(mg.fine(), fp, ref, c.steady, [&] { return mg.cycle(); },
-                     [&](const CycleRecord& r, const SteadyParams& sp) { monitor(r, sp); });
+    res = run_steady(
+        mg.fine(), fp, ref, c.steady, [&] { return mg.cycle(); },
+        [&](const CycleRecord& r, const SteadyParams& sp) { monitor(r, sp); });
     code = res.converged ? 0 : 2;
   } catch (const DivergenceError& e) {
     failure = e.what();
@@ -190,10 +194,11 @@ int run_case(const RunOptions& o) {
   write_json(out + "/summary.json", s);  // last: its presence marks a finished run
   if (!o.quiet) {
     if (code == 3) fmt::print(stderr, "stillgrid: {}\n", failure);
-    fmt::print("{}: CL = {:.6f}, CD = {:.6f}, CM = {:.6f} after {} cycles ({:.2f} orders, "
-               "{:.1f} s); results in {}\n",
-               res.converged ? "converged" : "NOT converged", f.CL, f.CD, f.CM, res.cycles,
-               res.drop, res.seconds, out);
+    fmt::print(
+        "{}: CL = {:.6f}, CD = {:.6f}, CM = {:.6f} after {} cycles ({:.2f} orders, "
+        "{:.1f} s); results in {}\n",
+        res.converged ? "converged" : "NOT converged", f.CL, f.CD, f.CM, res.cycles, res.drop,
+        res.seconds, out);
   }
   return code;
 }

@@ -23,8 +23,9 @@ template <class... Args>
 
 }  // namespace sg
 
-#define SG_ASSERT(cond)                                                                      \
-  do {                                                                                       \
-    if (!(cond))                                                                             \
-      throw std::logic_error(fmt::format("internal error: {} at {}:{}", #cond, __FILE__, __LINE__)); \
+#define SG_ASSERT(cond)                                                           \
+  do {                                                                            \
+    if (!(cond))                                                                  \
+      throw std::logic_error(                                                     \
+          fmt::format("internal error: {} at {}:{}", #cond, __FILE__, __LINE__)); \
   } while (0)

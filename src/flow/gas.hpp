@@ -76,7 +76,9 @@ inline State to_conservative(const Primitive& p, const Gas& g) {
   return w;
 }
 
-inline real sound_speed(real rho, real p, const Gas& g) { return std::sqrt(g.gamma * p / rho); }
+inline real sound_speed(real rho, real p, const Gas& g) {
+  return std::sqrt(g.gamma * p / rho);
+}
 
 // Euler flux projected on the face area vector S: G·S with q_b = 0.
 inline State flux(const State& w, real p, Vec3 S) {

@@ -38,8 +38,7 @@ Plane physical_plane(const Layout& l, const Boundaries& b, const NodeArray2& w,
                      const SqrtMap& map) {
   Plane p{l.ni, l.nj, std::vector<Point2>(w.p.size())};
   for (int j = 0; j <= l.nj; ++j)
-    for (int i = 0; i <= l.ni; ++i)
-      p.at(i, j) = map.to_z(w(i, j));
+    for (int i = 0; i <= l.ni; ++i) p.at(i, j) = map.to_z(w(i, j));
   for (int i = 0; i <= l.ni; ++i) {
     p.at(i, 0) = b.inner[i];
     p.at(i, l.nj) = b.outer[i];
@@ -56,8 +55,7 @@ Plane physical_plane(const Layout& l, const Boundaries& b, const NodeArray2& w,
 // base by construction (they cannot all leave it normally) and are kept as built, so the strongly
 // curved lines there cannot stiffen the smoother.
 void smooth(Plane& p, const Layout& l, const Boundaries& b, int iterations) {
-  if (iterations <= 0)
-    return;
+  if (iterations <= 0) return;
   std::vector<bool> wall(l.ni + 1, true), frozen(l.ni + 1, false);
   wall[0] = wall[l.ni] = false;
   for (int i = 0; i <= l.ni; ++i)
@@ -66,16 +64,14 @@ void smooth(Plane& p, const Layout& l, const Boundaries& b, int iterations) {
       frozen[i] = true;
     }
   NodeArray2 r(l.ni, l.nj);
-  for (std::size_t k = 0; k < p.z.size(); ++k)
-    r.p[k] = {p.z[k].x, p.z[k].y};
+  for (std::size_t k = 0; k < p.z.size(); ++k) r.p[k] = {p.z[k].x, p.z[k].y};
   EllipticControls controls;
   controls.iterations = iterations;
   smooth_elliptic(r, wall, frozen, controls, [&](int i, cplx r0, cplx r1) {
     return std::log(std::abs(r1 - r0) / b.height[i]);
   });
   for (int j = 1; j < l.nj; ++j)
-    for (int i = 1; i < l.ni; ++i)
-      p.at(i, j) = {r(i, j).real(), r(i, j).imag()};
+    for (int i = 1; i < l.ni; ++i) p.at(i, j) = {r(i, j).real(), r(i, j).imag()};
 }
 
 // Mirror symmetry for symmetric sections, bit for bit: node(i) and node(ni − i) get the mean x and
@@ -105,7 +101,7 @@ void check_areas(const Plane& p, const CGridSpec& spec) {
 
 Block extrude(const Plane& p, double span) {
   Block blk;
-  blk.name = "cgrid"; // distinct from the patch names: CGNS families and zones share the base
+  blk.name = "cgrid";  // distinct from the patch names: CGNS families and zones share the base
   blk.cells = {p.ni, p.nj, 1};
   blk.nodes.resize(p.z.size() * 2);
   for (int k = 0; k <= 1; ++k)
@@ -141,14 +137,14 @@ void add_topology(Grid& g, const Layout& l) {
   g.connections.push_back(upper);
 }
 
-} // namespace
+}  // namespace
 
 int blunt_base_cells(const CGridSpec& spec) {
   return parse_naca(spec.airfoil, spec.sharp_te).sharp_te ? 0 : 2 * kBaseCellsPerSide;
 }
 
 void validate(const CGridSpec& spec) {
-  const int base = blunt_base_cells(spec); // also checks the airfoil name
+  const int base = blunt_base_cells(spec);  // also checks the airfoil name
   if (spec.n_airfoil < 16 + base || spec.n_airfoil % 2 != 0)
     input_error("CGridSpec.n_airfoil = {}: expected an even number of wall cells >= {}",
                 spec.n_airfoil, 16 + base);
@@ -162,9 +158,10 @@ void validate(const CGridSpec& spec) {
     input_error("CGridSpec.farfield = {}: expected a far-field distance of at least 20 chords",
                 spec.farfield);
   if (!(spec.wall_spacing >= 0.0) || !(spec.wall_spacing < spec.farfield / spec.n_normal))
-    input_error("CGridSpec.wall_spacing = {}: expected 0 (automatic) or a first-cell height in "
-                "(0, farfield/n_normal = {})",
-                spec.wall_spacing, spec.farfield / spec.n_normal);
+    input_error(
+        "CGridSpec.wall_spacing = {}: expected 0 (automatic) or a first-cell height in "
+        "(0, farfield/n_normal = {})",
+        spec.wall_spacing, spec.farfield / spec.n_normal);
   if (!(spec.span > 0.0) || !std::isfinite(spec.span))
     input_error("CGridSpec.span = {}: expected a positive slab thickness", spec.span);
   if (spec.smoothing_iterations < 0)
@@ -181,8 +178,7 @@ Grid make_airfoil_cgrid(const CGridSpec& spec) {
 
   Plane p = physical_plane(l, b, algebraic_grid(l, b, map), map);
   smooth(p, l, b, spec.smoothing_iterations);
-  if (sec.symmetric())
-    symmetrise(p);
+  if (sec.symmetric()) symmetrise(p);
   check_areas(p, spec);
 
   Grid g;
@@ -210,7 +206,7 @@ CGridQuality measure_cgrid(const Grid& grid, const CGridSpec& spec) {
       a(i, j) = quad_area(c[0], c[1], c[2], c[3]);
       q.min_area = std::min(q.min_area, a(i, j));
       q.max_area = std::max(q.max_area, a(i, j));
-      for (int k = 0; k < 4; ++k) { // corner angle between the two edges at c[k]
+      for (int k = 0; k < 4; ++k) {  // corner angle between the two edges at c[k]
         const Point2 o = c[k], u = c[(k + 1) % 4], v = c[(k + 3) % 4];
         const double ux = u.x - o.x, uy = u.y - o.y, vx = v.x - o.x, vy = v.y - o.y;
         const double ang = std::atan2(std::abs(ux * vy - uy * vx), ux * vx + uy * vy);
@@ -220,12 +216,10 @@ CGridQuality measure_cgrid(const Grid& grid, const CGridSpec& spec) {
   auto ratio = [](double x, double y) { return std::max(x, y) / std::min(x, y); };
   for (int j = 0; j < nj; ++j)
     for (int i = 0; i < ni; ++i) {
-      if (i + 1 < ni)
-        q.max_area_ratio = std::max(q.max_area_ratio, ratio(a(i, j), a(i + 1, j)));
-      if (j + 1 < nj)
-        q.max_area_ratio = std::max(q.max_area_ratio, ratio(a(i, j), a(i, j + 1)));
+      if (i + 1 < ni) q.max_area_ratio = std::max(q.max_area_ratio, ratio(a(i, j), a(i + 1, j)));
+      if (j + 1 < nj) q.max_area_ratio = std::max(q.max_area_ratio, ratio(a(i, j), a(i, j + 1)));
     }
-  for (int i = 0; i < l.n_wake; ++i) // across the wake cut
+  for (int i = 0; i < l.n_wake; ++i)  // across the wake cut
     q.max_area_ratio = std::max(q.max_area_ratio, ratio(a(i, 0), a(ni - 1 - i, 0)));
 
   // Angle between the first j edge and the wall tangent (central difference), 90° = orthogonal.
@@ -237,30 +231,26 @@ CGridQuality measure_cgrid(const Grid& grid, const CGridSpec& spec) {
     return std::acos(std::min(c, 1.0)) * 180 / kPi;
   };
   const double wall = spec.wall_spacing > 0 ? spec.wall_spacing : 4.0 / (double(nj) * nj);
-  int reduced = 0; // nodes next to a blunt base whose height target is below `wall`
+  int reduced = 0;  // nodes next to a blunt base whose height target is below `wall`
   if (l.base_half > 0) {
     const NacaSection sec = parse_naca(spec.airfoil, spec.sharp_te);
     const double hb = dist(sec.surface(1, true), sec.surface(1, false)) / (2 * l.base_half);
-    if (wall > hb)
-      reduced = int(std::ceil(std::log(wall / hb) / std::log(1.25)));
+    if (wall > hb) reduced = int(std::ceil(std::log(wall / hb) / std::log(1.25)));
   }
   q.min_wall_angle_deg = q.min_cut_angle_deg = 90;
   for (int i = 1; i < ni; ++i) {
-    if (i == l.te_lower() || i == l.te_upper())
-      continue; // trailing edge / base mid point
+    if (i == l.te_lower() || i == l.te_upper()) continue;  // trailing edge / base mid point
     if (l.on_cut(i)) {
       q.min_cut_angle_deg = std::min(q.min_cut_angle_deg, wall_angle(i));
       continue;
     }
-    if (l.on_base(i))
-      continue; // the base and its corners
+    if (l.on_base(i)) continue;  // the base and its corners
     q.min_wall_angle_deg = std::min(q.min_wall_angle_deg, wall_angle(i));
-    if (l.base_half > 0 && l.base_distance(i) <= reduced)
-      continue; // height target lowered
+    if (l.base_half > 0 && l.base_distance(i) <= reduced) continue;  // height target lowered
     q.max_wall_spacing_error =
         std::max(q.max_wall_spacing_error, std::abs(dist(p(i, 1), p(i, 0)) / wall - 1));
   }
   return q;
 }
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

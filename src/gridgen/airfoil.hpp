@@ -32,17 +32,17 @@
 namespace sg::gridgen {
 
 struct CGridSpec {
-  std::string airfoil = "0012"; // NACA 4-digit ("0012", "2412", ...) or 65A0xx ("65A004", ...)
-  bool sharp_te = true; // 4-digit only: Vassberg–Jameson closed trailing edge, else blunt at x = 1
-  int n_airfoil = 128;  // wall cells around the airfoil, even; includes 4 base cells if blunt
-  int n_wake = 32;      // cells along each wake branch (lower and upper)
-  int n_normal = 32;    // cells from the wall / wake cut to the far field
-  double farfield = 25.0;    // far-field distance in chords (>= 20)
-  double wall_spacing = 0.0; // first-cell height at the wall and the wake cut in chords;
-                             // 0 = 4 / n_normal² (growth ≈ 1 + 7.5/n_normal to the far field)
-  double span = 1.0;         // slab thickness in z
-  int smoothing_iterations = 300; // most elliptic smoother sweeps; it stops when converged,
-                                  // typically after 30-70 (0 = algebraic grid only)
+  std::string airfoil = "0012";  // NACA 4-digit ("0012", "2412", ...) or 65A0xx ("65A004", ...)
+  bool sharp_te = true;  // 4-digit only: Vassberg–Jameson closed trailing edge, else blunt at x = 1
+  int n_airfoil = 128;        // wall cells around the airfoil, even; includes 4 base cells if blunt
+  int n_wake = 32;            // cells along each wake branch (lower and upper)
+  int n_normal = 32;          // cells from the wall / wake cut to the far field
+  double farfield = 25.0;     // far-field distance in chords (>= 20)
+  double wall_spacing = 0.0;  // first-cell height at the wall and the wake cut in chords;
+                              // 0 = 4 / n_normal² (growth ≈ 1 + 7.5/n_normal to the far field)
+  double span = 1.0;          // slab thickness in z
+  int smoothing_iterations = 300;  // most elliptic smoother sweeps; it stops when converged,
+                                   // typically after 30-70 (0 = algebraic grid only)
 };
 
 // Cells across a blunt trailing-edge base (two on each side of the wake cut), counted in
@@ -58,14 +58,14 @@ Grid make_airfoil_cgrid(const CGridSpec& spec);
 // Quality figures of a generated C grid (first k plane, 2D cells).
 struct CGridQuality {
   double min_area = 0, max_area = 0;
-  double max_area_ratio = 0;         // largest ratio of the areas of two cells sharing a face
-  double min_wall_angle_deg = 0;     // smallest angle between the wall and the first j edge over
-                                     // the airfoil surface (trailing edge and blunt base excluded)
-  double min_cut_angle_deg = 0;      // the same on the wake cut
-  double min_angle_deg = 0;          // smallest corner angle of any cell
-  double max_wall_spacing_error = 0; // max |h1/wall_spacing − 1| over the airfoil surface (not
-                                     // next to a blunt base, where the target is reduced)
+  double max_area_ratio = 0;          // largest ratio of the areas of two cells sharing a face
+  double min_wall_angle_deg = 0;      // smallest angle between the wall and the first j edge over
+                                      // the airfoil surface (trailing edge and blunt base excluded)
+  double min_cut_angle_deg = 0;       // the same on the wake cut
+  double min_angle_deg = 0;           // smallest corner angle of any cell
+  double max_wall_spacing_error = 0;  // max |h1/wall_spacing − 1| over the airfoil surface (not
+                                      // next to a blunt base, where the target is reduced)
 };
 CGridQuality measure_cgrid(const Grid& grid, const CGridSpec& spec);
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

@@ -26,8 +26,7 @@ struct LineShape {
     const double eta0 = p0.imag();
     const double v = eta0 + (eta1 - eta0) * s;
     double u = sign * std::sqrt(std::max(xi_v * xi_v + kappa * (v * v - eta0 * eta0), 0.0));
-    if (l_k > 0)
-      u += (p0.real() - xi_v) * (1 - std::expm1(-s / l_k) / std::expm1(-1 / l_k));
+    if (l_k > 0) u += (p0.real() - xi_v) * (1 - std::expm1(-s / l_k) / std::expm1(-1 / l_k));
     return {u, v};
   }
 };
@@ -41,7 +40,7 @@ struct LineShape {
 void base_feet(const Layout& l, const std::vector<cplx>& bottom, double radius,
                std::vector<double>& foot, std::vector<double>& l_k) {
   const int m = l.base_half;
-  const double height = std::sqrt(radius); // ≈ Im w of the far field
+  const double height = std::sqrt(radius);  // ≈ Im w of the far field
   for (int side : {-1, 1}) {
     const int te = side < 0 ? l.te_lower() : l.te_upper();
     const int corner = te - side * m;
@@ -67,10 +66,8 @@ std::vector<LineShape> line_family(const Layout& l, const Boundaries& b, const S
     top[i] = map.to_w(b.outer[i], side);
   }
   std::vector<double> foot(l.ni + 1), l_k(l.ni + 1, 0.0);
-  for (int i = 0; i <= l.ni; ++i)
-    foot[i] = bottom[i].real();
-  if (l.base_half > 0)
-    base_feet(l, bottom, b.radius, foot, l_k);
+  for (int i = 0; i <= l.ni; ++i) foot[i] = bottom[i].real();
+  if (l.base_half > 0) base_feet(l, bottom, b.radius, foot, l_k);
 
   std::vector<LineShape> lines(l.ni + 1);
   for (int i = 1; i < l.ni; ++i) {
@@ -99,8 +96,7 @@ SampledLine sample_line(const LineShape& line, const SqrtMap& map) {
   static const std::vector<double> s = [] {
     std::vector<double> v(samples + 1, 0.0);
     const double q = std::pow(1.0 / s_min, 1.0 / (samples - 1));
-    for (int k = 1; k <= samples; ++k)
-      v[k] = s_min * std::pow(q, k - 1);
+    for (int k = 1; k <= samples; ++k) v[k] = s_min * std::pow(q, k - 1);
     v[samples] = 1.0;
     return v;
   }();
@@ -158,8 +154,7 @@ std::vector<double> node_levels(int nj, double length, double ref, double nomina
       t[j] = w * small[j] + (1 - w) * t[j];
     }
   }
-  for (double& x : t)
-    x += (length - ref) * std::pow(x / ref, 3);
+  for (double& x : t) x += (length - ref) * std::pow(x / ref, 3);
   t[nj] = length;
   return t;
 }
@@ -171,8 +166,7 @@ void place_line(NodeArray2& w, int i, const LineShape& line, const SampledLine& 
   const int samples = int(sl.s.size()) - 1;
   int k = 0;
   for (int j = 1; j < w.nj; ++j) {
-    while (k < samples - 1 && sl.level[k + 1] < target[j])
-      ++k;
+    while (k < samples - 1 && sl.level[k + 1] < target[j]) ++k;
     const double f = (target[j] - sl.level[k]) / (sl.level[k + 1] - sl.level[k]);
     w(i, j) = line(sl.s[k] + f * (sl.s[k + 1] - sl.s[k]));
   }
@@ -180,7 +174,7 @@ void place_line(NodeArray2& w, int i, const LineShape& line, const SampledLine& 
   w(i, w.nj) = top;
 }
 
-} // namespace
+}  // namespace
 
 NodeArray2 algebraic_grid(const Layout& l, const Boundaries& b, const SqrtMap& map) {
   NodeArray2 w(l.ni, l.nj);
@@ -189,9 +183,8 @@ NodeArray2 algebraic_grid(const Layout& l, const Boundaries& b, const SqrtMap& m
     w(l.ni, j) = map.to_w(mirror(b.exit[j]), 1);
   }
   const std::vector<LineShape> lines = line_family(l, b, map);
-  double ref = b.radius; // the exit lines are R long
-  for (int i = 1; i < l.ni; ++i)
-    ref = std::min(ref, sample_line(lines[i], map).arc.back());
+  double ref = b.radius;  // the exit lines are R long
+  for (int i = 1; i < l.ni; ++i) ref = std::min(ref, sample_line(lines[i], map).arc.back());
 
   // Blunt base: the wall and cut within `window` nodes of each half of the base.
   constexpr int window = 16;
@@ -214,4 +207,4 @@ NodeArray2 algebraic_grid(const Layout& l, const Boundaries& b, const SqrtMap& m
   return w;
 }
 
-} // namespace sg::gridgen::detail
+}  // namespace sg::gridgen::detail

@@ -38,10 +38,8 @@ SurfaceTable surface_table(const NacaSection& sec, bool upper) {
 // Chord station at arc length s, linear in θ between table points. The node is then evaluated on
 // the exact section, so the table only affects the spacing (by O(Δθ²)).
 double station_at_arc(const SurfaceTable& t, double s) {
-  if (s <= 0)
-    return 1.0;
-  if (s >= t.length())
-    return 0.0;
+  if (s <= 0) return 1.0;
+  if (s >= t.length()) return 0.0;
   const auto k = std::size_t(std::upper_bound(t.s.begin(), t.s.end(), s) - t.s.begin()) - 1;
   const double f = (s - t.s[k]) / (t.s[k + 1] - t.s[k]);
   return chord_station(t.theta[k] + f * (t.theta[k + 1] - t.theta[k]));
@@ -73,11 +71,9 @@ std::vector<Point2> surface_nodes(const NacaSection& sec, const SurfaceTable& t,
   const double length = t.length();
   const std::vector<double> s = vinokur_distribution(n, sp.ds_te / length, sp.ds_le / length);
   std::vector<Point2> p(n + 1);
-  for (int k = 0; k <= n; ++k)
-    p[k] = sec.surface(station_at_arc(t, s[k] * length), upper);
-  p[n] = {0.0, 0.0}; // the nose, shared by both sides
-  if (sec.sharp_te)
-    p[0] = {1.0, 0.0};
+  for (int k = 0; k <= n; ++k) p[k] = sec.surface(station_at_arc(t, s[k] * length), upper);
+  p[n] = {0.0, 0.0};  // the nose, shared by both sides
+  if (sec.sharp_te) p[0] = {1.0, 0.0};
   return p;
 }
 
@@ -86,9 +82,8 @@ std::vector<Point2> surface_nodes(const NacaSection& sec, const SurfaceTable& t,
 std::vector<Point2> inner_row(const Layout& l, const std::vector<double>& wake_x,
                               const std::vector<Point2>& lower, const std::vector<Point2>& upper) {
   std::vector<Point2> z(l.ni + 1);
-  const Point2 m{1.0, 0.0}; // trailing edge or base mid point: the start of the wake cut
-  for (int k = 0; k <= l.n_wake; ++k)
-    z[l.te_lower() - k] = z[l.te_upper() + k] = {wake_x[k], 0.0};
+  const Point2 m{1.0, 0.0};  // trailing edge or base mid point: the start of the wake cut
+  for (int k = 0; k <= l.n_wake; ++k) z[l.te_lower() - k] = z[l.te_upper() + k] = {wake_x[k], 0.0};
   for (int q = 0; q <= l.base_half; ++q) {
     const double f = l.base_half > 0 ? double(q) / l.base_half : 0.0;
     z[l.te_lower() + q] = lerp(m, lower[0], f);
@@ -105,8 +100,7 @@ std::vector<Point2> inner_row(const Layout& l, const std::vector<double>& wake_x
 // x_exit forward to x_c, then the quarter circle about (x_c, 0).
 Point2 farfield_point(double x_exit, double radius, double sigma) {
   const double straight = x_exit - kFarfieldCentreX;
-  if (sigma <= straight)
-    return {x_exit - sigma, -radius};
+  if (sigma <= straight) return {x_exit - sigma, -radius};
   const double phi = (sigma - straight) / radius;
   return {kFarfieldCentreX - radius * std::sin(phi), -radius * std::cos(phi)};
 }
@@ -114,11 +108,9 @@ Point2 farfield_point(double x_exit, double radius, double sigma) {
 // Node positions (0 … length) for cells of relative sizes h.
 std::vector<double> scaled_positions(const std::vector<double>& h, double length) {
   std::vector<double> s(h.size() + 1, 0.0);
-  for (std::size_t k = 0; k < h.size(); ++k)
-    s[k + 1] = s[k] + h[k];
+  for (std::size_t k = 0; k < h.size(); ++k) s[k + 1] = s[k] + h[k];
   const double scale = length / s.back();
-  for (double& x : s)
-    x *= scale;
+  for (double& x : s) x *= scale;
   s.back() = length;
   return s;
 }
@@ -144,28 +136,24 @@ std::vector<Point2> outer_row(const Layout& l, const std::vector<double>& wake_x
 
   const double h0 = sw[l.n_wake] - sw[l.n_wake - 1];
   const double tau = std::max(2.0, n_air / 8.0);
-  double h_inf = h_air; // fixed point: the first airfoil cell is h₀ after scaling
+  double h_inf = h_air;  // fixed point: the first airfoil cell is h₀ after scaling
   auto profile = [&](int k) { return 1 - (1 - h0 / h_inf) * std::exp(-(k + 0.5) / tau); };
   for (int it = 0; it < 50; ++it) {
     double sum = 0;
-    for (int k = 0; k < n_air; ++k)
-      sum += profile(k);
+    for (int k = 0; k < n_air; ++k) sum += profile(k);
     h_inf = air_length / sum;
   }
   std::vector<double> ha(n_air);
-  for (int k = 0; k < n_air; ++k)
-    ha[k] = profile(k);
+  for (int k = 0; k < n_air; ++k) ha[k] = profile(k);
   const std::vector<double> sa = scaled_positions(ha, air_length);
 
   std::vector<Point2> z(l.ni + 1);
-  for (int i = 0; i <= l.n_wake; ++i)
-    z[i] = farfield_point(x_exit, radius, sw[i]);
+  for (int i = 0; i <= l.n_wake; ++i) z[i] = farfield_point(x_exit, radius, sw[i]);
   for (int k = 0; k <= n_air; ++k)
     z[l.n_wake + k] = farfield_point(x_exit, radius, wake_length + sa[k]);
   z[0] = {x_exit, -radius};
   z[l.i_le] = {kFarfieldCentreX - radius, 0.0};
-  for (int i = 0; i < l.i_le; ++i)
-    z[l.ni - i] = mirror(z[i]);
+  for (int i = 0; i < l.i_le; ++i) z[l.ni - i] = mirror(z[i]);
   return z;
 }
 
@@ -178,13 +166,12 @@ std::vector<double> height_targets(const Layout& l, double wall, double base_cel
   std::vector<double> h(l.ni + 1, wall);
   if (l.base_half > 0 && base_cell > 0) {
     const double hb = std::min(wall, base_cell);
-    for (int i = 0; i <= l.ni; ++i)
-      h[i] = std::min(h[i], hb * std::pow(1.25, l.base_distance(i)));
+    for (int i = 0; i <= l.ni; ++i) h[i] = std::min(h[i], hb * std::pow(1.25, l.base_distance(i)));
   }
   return h;
 }
 
-} // namespace
+}  // namespace
 
 Layout make_layout(const CGridSpec& spec) {
   Layout l;
@@ -220,8 +207,7 @@ Boundaries make_boundaries(const CGridSpec& spec, const NacaSection& sec, const 
 
   // Wake: geometric from ds_te (the trailing-edge spacing of the surface) to the exit.
   b.wake_x = geometric_distribution(l.n_wake, b.x_exit - 1.0, b.ds_te);
-  for (double& x : b.wake_x)
-    x += 1.0;
+  for (double& x : b.wake_x) x += 1.0;
   b.wake_x.front() = 1.0;
   b.wake_x.back() = b.x_exit;
 
@@ -236,11 +222,10 @@ Boundaries make_boundaries(const CGridSpec& spec, const NacaSection& sec, const 
 
   const std::vector<double> ey = geometric_distribution(l.nj, b.radius, b.height[0]);
   b.exit.resize(l.nj + 1);
-  for (int j = 0; j <= l.nj; ++j)
-    b.exit[j] = {b.x_exit, j == 0 ? 0.0 : -ey[j]};
+  for (int j = 0; j <= l.nj; ++j) b.exit[j] = {b.x_exit, j == 0 ? 0.0 : -ey[j]};
   b.exit[l.nj] = b.outer[0];
   b.x_b = 0.5 * sec.le_radius();
   return b;
 }
 
-} // namespace sg::gridgen::detail
+}  // namespace sg::gridgen::detail

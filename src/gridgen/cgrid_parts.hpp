@@ -12,8 +12,8 @@
 namespace sg::gridgen::detail {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kBaseCellsPerSide = 2;     // blunt trailing edge: 4 base cells in all
-constexpr double kFarfieldCentreX = 0.5; // centre of the far-field semicircle
+constexpr int kBaseCellsPerSide = 2;      // blunt trailing edge: 4 base cells in all
+constexpr double kFarfieldCentreX = 0.5;  // centre of the far-field semicircle
 
 inline double dist(Point2 a, Point2 b) {
   return std::hypot(a.x - b.x, a.y - b.y);
@@ -35,8 +35,8 @@ inline double quad_area(Point2 a, Point2 b, Point2 c, Point2 d) {
 // lower base … lower surface … i_le nose … upper surface … upper base … te_upper … ni upper exit.
 struct Layout {
   int n_wake = 0, n_airfoil = 0, nj = 0;
-  int base_half = 0; // base cells per side (blunt trailing edge), 0 if sharp
-  int n_surf = 0;    // surface cells per side
+  int base_half = 0;  // base cells per side (blunt trailing edge), 0 if sharp
+  int n_surf = 0;     // surface cells per side
   int ni = 0, i_le = 0;
 
   int te_lower() const { return n_wake; }
@@ -57,16 +57,16 @@ Layout make_layout(const CGridSpec& spec);
 
 // Boundary node distributions in the physical plane.
 struct Boundaries {
-  std::vector<Point2> inner;          // j = 0, i = 0..ni (wake cut, wall)
-  std::vector<Point2> outer;          // j = nj, i = 0..ni (the C)
-  std::vector<Point2> exit;           // i = 0 exit line, j = 0..nj (i = ni: its mirror image)
-  std::vector<double> wake_x;         // wake nodes from the trailing edge (k = 0) to the exit
-  std::vector<double> height;         // first-cell height target at every j = 0 node
-  std::vector<double> nominal_height; // the same without the reduction next to a blunt base
+  std::vector<Point2> inner;           // j = 0, i = 0..ni (wake cut, wall)
+  std::vector<Point2> outer;           // j = nj, i = 0..ni (the C)
+  std::vector<Point2> exit;            // i = 0 exit line, j = 0..nj (i = ni: its mirror image)
+  std::vector<double> wake_x;          // wake nodes from the trailing edge (k = 0) to the exit
+  std::vector<double> height;          // first-cell height target at every j = 0 node
+  std::vector<double> nominal_height;  // the same without the reduction next to a blunt base
   double ds_te = 0, x_exit = 0, radius = 0;
-  double wall_spacing = 0;     // the wall height target away from a blunt base
-  double base_half_height = 0; // y_t(1) of a blunt section, 0 if sharp
-  double x_b = 0;              // branch point of the square-root plane
+  double wall_spacing = 0;      // the wall height target away from a blunt base
+  double base_half_height = 0;  // y_t(1) of a blunt section, 0 if sharp
+  double x_b = 0;               // branch point of the square-root plane
 };
 
 Boundaries make_boundaries(const CGridSpec& spec, const NacaSection& sec, const Layout& l);
@@ -79,15 +79,11 @@ struct SqrtMap {
   // Points on the cut and on the axis ahead of z_b are mapped exactly (no sin π round-off).
   cplx to_w(Point2 z, int side) const {
     const double dx = z.x - x_b;
-    if (z.y == 0 && dx > 0)
-      return {(side < 0 ? -1.0 : 1.0) * std::sqrt(dx), 0.0};
-    if (z.y == 0)
-      return {0.0, std::sqrt(-dx)};
+    if (z.y == 0 && dx > 0) return {(side < 0 ? -1.0 : 1.0) * std::sqrt(dx), 0.0};
+    if (z.y == 0) return {0.0, std::sqrt(-dx)};
     double theta = std::atan2(z.y, dx);
-    if (side > 0 && theta < -0.5 * kPi)
-      theta += 2 * kPi;
-    if (side < 0 && theta < 0.5 * kPi)
-      theta += 2 * kPi;
+    if (side > 0 && theta < -0.5 * kPi) theta += 2 * kPi;
+    if (side < 0 && theta < 0.5 * kPi) theta += 2 * kPi;
     return std::polar(std::sqrt(std::hypot(dx, z.y)), 0.5 * theta);
   }
   Point2 to_z(cplx w) const {
@@ -98,4 +94,4 @@ struct SqrtMap {
 // The algebraic grid in the w plane (see cgrid_algebraic.cpp).
 NodeArray2 algebraic_grid(const Layout& l, const Boundaries& b, const SqrtMap& map);
 
-} // namespace sg::gridgen::detail
+}  // namespace sg::gridgen::detail

@@ -11,8 +11,7 @@ namespace {
 // Length of a geometric distribution with growth e^q: first·(e^{nq} − 1)/(e^q − 1), written
 // with expm1 so that it is accurate near q = 0 (uniform spacing, length n·first).
 double geometric_length(int n, double first, double q) {
-  if (std::abs(q) < 1e-14)
-    return first * n;
+  if (std::abs(q) < 1e-14) return first * n;
   return first * std::expm1(n * q) / std::expm1(q);
 }
 
@@ -21,8 +20,7 @@ double geometric_length(int n, double first, double q) {
 double vinokur_delta(double b, bool hyperbolic) {
   double lo = 1e-12, hi = hyperbolic ? 1.0 : 3.14159265358979;
   if (hyperbolic)
-    while (std::sinh(hi) / hi < b)
-      hi *= 2;
+    while (std::sinh(hi) / hi < b) hi *= 2;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     const double f = hyperbolic ? std::sinh(mid) / mid - b : std::sin(mid) / mid - b;
@@ -34,16 +32,14 @@ double vinokur_delta(double b, bool hyperbolic) {
   return 0.5 * (lo + hi);
 }
 
-} // namespace
+}  // namespace
 
 double geometric_ratio(int n, double total, double first) {
   SG_ASSERT(n >= 1 && total > 0 && first > 0);
   // The length is monotone in q = ln r: bracket, then bisect.
   double lo = -1, hi = 1;
-  while (geometric_length(n, first, lo) > total)
-    lo *= 2;
-  while (geometric_length(n, first, hi) < total)
-    hi *= 2;
+  while (geometric_length(n, first, lo) > total) lo *= 2;
+  while (geometric_length(n, first, hi) < total) hi *= 2;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (geometric_length(n, first, mid) < total)
@@ -58,12 +54,10 @@ std::vector<double> geometric_distribution(int n, double total, double first) {
   const double r = geometric_ratio(n, total, first);
   std::vector<double> s(n + 1, 0.0);
   double h = first;
-  for (int k = 0; k < n; ++k, h *= r)
-    s[k + 1] = s[k] + h;
+  for (int k = 0; k < n; ++k, h *= r) s[k + 1] = s[k] + h;
   // Rescale the round-off away so that the last node is exactly `total`.
   const double scale = total / s[n];
-  for (int k = 1; k < n; ++k)
-    s[k] *= scale;
+  for (int k = 1; k < n; ++k) s[k] *= scale;
   s[n] = total;
   return s;
 }
@@ -92,4 +86,4 @@ std::vector<double> vinokur_distribution(int n, double ds0, double ds1) {
   return s;
 }
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

@@ -16,4 +16,4 @@ std::vector<double> geometric_distribution(int n, double total, double first);
 // s_0 = 0 and s_n = 1 exactly.
 std::vector<double> vinokur_distribution(int n, double ds0, double ds1);
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

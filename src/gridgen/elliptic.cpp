@@ -15,8 +15,8 @@ double cross(cplx a, cplx b) {
 
 // Central differences of the grid equations at an interior node.
 struct Stencil {
-  cplx rxi, reta, cross;     // r_ξ, r_η, r_ξη
-  double alpha, beta, gamma; // |r_η|², r_ξ·r_η, |r_ξ|²
+  cplx rxi, reta, cross;      // r_ξ, r_η, r_ξη
+  double alpha, beta, gamma;  // |r_η|², r_ξ·r_η, |r_ξ|²
 };
 
 inline Stencil stencil(const NodeArray2& r, int i, int j) {
@@ -41,8 +41,7 @@ void solve_tridiagonal(std::vector<double>& a, std::vector<double>& b, std::vect
     d[k] -= m * d[k - 1];
   }
   d[n - 1] /= b[n - 1];
-  for (int k = n - 2; k >= 0; --k)
-    d[k] = (d[k] - c[k] * d[k + 1]) / b[k];
+  for (int k = n - 2; k >= 0; --k) d[k] = (d[k] - c[k] * d[k + 1]) / b[k];
 }
 
 struct LineScratch {
@@ -68,12 +67,22 @@ constexpr double kMaxMove = 0.25;
 constexpr long kParallelNodes = 1L << 18;
 
 class Smoother {
-public:
+ public:
   Smoother(NodeArray2& r, const std::vector<bool>& wall, const std::vector<bool>& frozen,
            const EllipticControls& c)
-      : r_(r), wall_(wall), frozen_(frozen), c_(c), phi_(r.p.size(), 0.0), psi_(r.p.size(), 0.0),
-        tangent_(r.ni + 1), normal_(r.ni + 1), ft_(r.ni + 1, 0.0), fn_(r.ni + 1, 0.0),
-        source_(r.ni + 1), decay_(r.nj + 1), change_(std::max(r.ni, r.nj) + 1, 0.0) {
+      : r_(r),
+        wall_(wall),
+        frozen_(frozen),
+        c_(c),
+        phi_(r.p.size(), 0.0),
+        psi_(r.p.size(), 0.0),
+        tangent_(r.ni + 1),
+        normal_(r.ni + 1),
+        ft_(r.ni + 1, 0.0),
+        fn_(r.ni + 1, 0.0),
+        source_(r.ni + 1),
+        decay_(r.nj + 1),
+        change_(std::max(r.ni, r.nj) + 1, 0.0) {
     const int ni = r.ni, nj = r.nj;
     // Inverse sources: the φ, ψ for which the initial grid satisfies the grid equations,
     //   α φ r_ξ + γ ψ r_η = −(α r_ξξ − 2β r_ξη + γ r_ηη) =: −L,
@@ -97,8 +106,7 @@ public:
       normal_[i] = cplx(0, 1) * tangent_[i];
     }
     // Decay of the wall sources, e^{−a(j−1)} in the layer index (Sorenson-type).
-    for (int j = 1; j <= nj; ++j)
-      decay_[j] = std::exp(-c.decay * (j - 1));
+    for (int j = 1; j <= nj; ++j) decay_[j] = std::exp(-c.decay * (j - 1));
     // Only the layers the wall sources reach are relaxed: further out the initial grid is a
     // solution and stays one up to the (decaying) influence of the wall corrections.
     band_ = nj - 1;
@@ -125,7 +133,7 @@ public:
     return rep;
   }
 
-private:
+ private:
   std::size_t index(int i, int j) const { return std::size_t(i) + std::size_t(r_.ni + 1) * j; }
 
   // Wall sources F_i = h_i (f_t t + f_n n) from the integrated lean and height errors.
@@ -138,7 +146,7 @@ private:
       }
       const cplx e = r_(i, 1) - r_(i, 0);
       const double h = std::abs(e);
-      const double lean = std::real(std::conj(tangent_[i]) * e) / h; // cos(angle to tangent)
+      const double lean = std::real(std::conj(tangent_[i]) * e) / h;  // cos(angle to tangent)
       const double err = spacing_error(i, r_(i, 0), r_(i, 1));
       if (integrate) {
         // A source F at the first interior node moves it by about F/2 (the j operator is
@@ -171,16 +179,14 @@ private:
                                std::abs(r_(i, j + 1) - p), std::abs(r_(i, j - 1) - p)});
     cplx d = target - p;
     const double len = std::abs(d);
-    if (len > kMaxMove * h)
-      d *= kMaxMove * h / len;
+    if (len > kMaxMove * h) d *= kMaxMove * h / len;
     r_(i, j) = p + d;
     return len / h;
   }
 
   // Relaxes column i (a j line): returns the largest node move relative to the local spacing.
   double relax_column(int i, LineScratch& ls) {
-    if (frozen_[i])
-      return 0.0;
+    if (frozen_[i]) return 0.0;
     const int n = band_;
     ls.resize(n);
     for (int j = 1; j <= n; ++j) {
@@ -201,8 +207,7 @@ private:
     ls.c[n - 1] = 0;
     solve_tridiagonal(ls.a, ls.b, ls.c, ls.d);
     double change = 0;
-    for (int j = 1; j <= n; ++j)
-      change = std::max(change, move(i, j, ls.d[j - 1]));
+    for (int j = 1; j <= n; ++j) change = std::max(change, move(i, j, ls.d[j - 1]));
     return change;
   }
 
@@ -233,8 +238,7 @@ private:
     ls.c[n - 1] = 0;
     solve_tridiagonal(ls.a, ls.b, ls.c, ls.d);
     double change = 0;
-    for (int i = 1; i <= n; ++i)
-      change = std::max(change, move(i, j, ls.d[i - 1]));
+    for (int i = 1; i <= n; ++i) change = std::max(change, move(i, j, ls.d[i - 1]));
     return change;
   }
 
@@ -242,12 +246,12 @@ private:
   // a set of independent tridiagonal solves and the result does not depend on the thread count.
   // Threads are used only for large half sweeps: for the band-limited sweeps of airfoil grids a
   // parallel region costs more than it saves, and far more on a loaded machine.
-  template <class F> static void for_lines(int count, long nodes_per_line, F&& f) {
+  template <class F>
+  static void for_lines(int count, long nodes_per_line, F&& f) {
     if (long(count) * nodes_per_line >= kParallelNodes) {
       par::for_lines(count, f);
     } else {
-      for (int l = 0; l < count; ++l)
-        f(l);
+      for (int l = 0; l < count; ++l) f(l);
     }
   }
 
@@ -281,18 +285,17 @@ private:
   std::vector<cplx> source_;
   std::vector<double> decay_;
   std::vector<double> change_;
-  int band_ = 1; // rows 1..band_ are relaxed
+  int band_ = 1;  // rows 1..band_ are relaxed
 };
 
-} // namespace
+}  // namespace
 
 EllipticReport smooth_elliptic(NodeArray2& r, const std::vector<bool>& wall,
                                const std::vector<bool>& frozen, const EllipticControls& c,
                                const SpacingError& spacing_error) {
-  if (r.ni < 2 || r.nj < 2 || c.iterations <= 0)
-    return {};
+  if (r.ni < 2 || r.nj < 2 || c.iterations <= 0) return {};
   Smoother s(r, wall, frozen, c);
   return s.run(spacing_error);
 }
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

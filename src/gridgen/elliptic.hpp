@@ -38,12 +38,12 @@ struct NodeArray2 {
 
 struct EllipticControls {
   int iterations = 300;
-  double decay = 0.3;      // a in e^{−a(j−1)}: the wall sources act on the first ~15 layers
-  double gain = 0.15;      // feedback gain per sweep
-  double max_source = 4.0; // bound on |f_t|, |f_n|
-  double tolerance = 1e-3; // stop when the largest node move of a sweep is below this
-                           // fraction of the node's shortest edge, and the wall targets
-  double wall_tolerance = 1e-4; // are met: |cos| of the first-edge lean and |ln(h/h_target)|
+  double decay = 0.3;       // a in e^{−a(j−1)}: the wall sources act on the first ~15 layers
+  double gain = 0.15;       // feedback gain per sweep
+  double max_source = 4.0;  // bound on |f_t|, |f_n|
+  double tolerance = 1e-3;  // stop when the largest node move of a sweep is below this
+                            // fraction of the node's shortest edge, and the wall targets
+  double wall_tolerance = 1e-4;  // are met: |cos| of the first-edge lean and |ln(h/h_target)|
 };
 
 // ln(h/h_target) for the first cell at wall node i, given its nodes j = 0 and j = 1 (in the
@@ -52,9 +52,9 @@ using SpacingError = std::function<double(int i, cplx r0, cplx r1)>;
 
 struct EllipticReport {
   int iterations = 0;
-  double last_change = 0;       // largest relative node move in the last sweep
-  double max_lean = 0;          // largest |cos| between the first j edge and the wall tangent
-  double max_spacing_error = 0; // largest |ln(h/h_target)| at the wall
+  double last_change = 0;        // largest relative node move in the last sweep
+  double max_lean = 0;           // largest |cos| between the first j edge and the wall tangent
+  double max_spacing_error = 0;  // largest |ln(h/h_target)| at the wall
 };
 
 // Smooths the interior nodes of r; the nodes of the four boundaries and the columns i with
@@ -64,4 +64,4 @@ EllipticReport smooth_elliptic(NodeArray2& r, const std::vector<bool>& wall,
                                const std::vector<bool>& frozen, const EllipticControls& c,
                                const SpacingError& spacing_error);
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

@@ -42,11 +42,10 @@ constexpr std::array<double, 26> k65y = {
 // y ≈ √(2 r x) = √(2r)·s, so y(s) is smooth (nearly linear) where y(x) has a square-root
 // singularity; the natural end condition y''(0) = 0 matches that linear start.
 class Spline65A {
-public:
+ public:
   Spline65A() {
     constexpr int n = int(k65x.size());
-    for (int k = 0; k < n; ++k)
-      s_[k] = std::sqrt(k65x[k]);
+    for (int k = 0; k < n; ++k) s_[k] = std::sqrt(k65x[k]);
     // Tridiagonal system for the second derivatives m_k (m_0 = m_{n-1} = 0), Thomas algorithm.
     std::array<double, 26> c{}, d{};
     for (int k = 1; k < n - 1; ++k) {
@@ -57,8 +56,7 @@ public:
       d[k] = (rhs - h0 * d[k - 1]) / diag;
     }
     m_[n - 1] = 0;
-    for (int k = n - 2; k >= 1; --k)
-      m_[k] = d[k] - c[k] * m_[k + 1];
+    for (int k = n - 2; k >= 1; --k) m_[k] = d[k] - c[k] * m_[k + 1];
     m_[0] = 0;
   }
 
@@ -72,7 +70,7 @@ public:
            ((a * a * a - a) * m_[k] + (b * b * b - b) * m_[k + 1]) * h * h / 6;
   }
 
-private:
+ private:
   std::array<double, 26> s_{}, m_{};
 };
 
@@ -82,12 +80,13 @@ const Spline65A& spline_65a() {
 }
 
 [[noreturn]] void bad_name(const std::string& airfoil, const std::string& why) {
-  input_error("CGridSpec.airfoil '{}': {}; expected NACA 4-digit like \"0012\", \"2412\" or "
-              "NACA 65A0xx like \"65A004\"",
-              airfoil, why);
+  input_error(
+      "CGridSpec.airfoil '{}': {}; expected NACA 4-digit like \"0012\", \"2412\" or "
+      "NACA 65A0xx like \"65A004\"",
+      airfoil, why);
 }
 
-} // namespace
+}  // namespace
 
 double naca4_closing_chord() {
   // Newton on poly(c) = 0 from c = 1 (poly is decreasing there): converges in a few steps.
@@ -96,8 +95,7 @@ double naca4_closing_chord() {
     for (int it = 0; it < 50; ++it) {
       const double dc = naca4_poly(c) / naca4_poly_slope(c);
       c -= dc;
-      if (std::abs(dc) < 1e-16)
-        break;
+      if (std::abs(dc) < 1e-16) break;
     }
     return c;
   }();
@@ -114,8 +112,7 @@ NacaSection parse_naca(const std::string& airfoil, bool sharp_te) {
     s.max_camber = (airfoil[0] - '0') / 100.0;
     s.camber_pos = (airfoil[1] - '0') / 10.0;
     s.thickness = std::stoi(airfoil.substr(2)) / 100.0;
-    if (s.thickness <= 0)
-      bad_name(airfoil, "zero thickness");
+    if (s.thickness <= 0) bad_name(airfoil, "zero thickness");
     if (s.max_camber > 0 && s.camber_pos == 0)
       bad_name(airfoil, "cambered section with camber position 0");
     if (s.max_camber == 0 && s.camber_pos != 0)
@@ -141,42 +138,35 @@ double NacaSection::half_thickness(double x) const {
     // 6-series thickness forms scale nearly linearly; exact for 65A004).
     return spline_65a()(std::sqrt(x)) * (thickness / 0.04);
   }
-  if (!sharp_te)
-    return 5 * thickness * naca4_poly(x);
+  if (!sharp_te) return 5 * thickness * naca4_poly(x);
   // Vassberg & Jameson: the thickness equation run to its closing chord c0 and scaled back to unit
   // chord, y(x) = y_t(c0 x) / c0. Exactly closed at x = 1 by construction (poly(c0) = 0 up to
   // round-off, set to zero here so the two surfaces meet in one point).
-  if (x >= 1.0)
-    return 0.0;
+  if (x >= 1.0) return 0.0;
   const double c0 = naca4_closing_chord();
   return 5 * thickness * naca4_poly(c0 * x) / c0;
 }
 
 double NacaSection::camber(double x) const {
-  if (max_camber == 0)
-    return 0;
+  if (max_camber == 0) return 0;
   x = std::clamp(x, 0.0, 1.0);
   const double m = max_camber, p = camber_pos;
   // Abbott & von Doenhoff eq. 6.4: two parabolic arcs meeting at (p, m).
-  if (x < p)
-    return m / (p * p) * (2 * p * x - x * x);
+  if (x < p) return m / (p * p) * (2 * p * x - x * x);
   return m / ((1 - p) * (1 - p)) * ((1 - 2 * p) + 2 * p * x - x * x);
 }
 
 double NacaSection::camber_slope(double x) const {
-  if (max_camber == 0)
-    return 0;
+  if (max_camber == 0) return 0;
   x = std::clamp(x, 0.0, 1.0);
   const double m = max_camber, p = camber_pos;
-  if (x < p)
-    return 2 * m / (p * p) * (p - x);
+  if (x < p) return 2 * m / (p * p) * (p - x);
   return 2 * m / ((1 - p) * (1 - p)) * (p - x);
 }
 
 Point2 NacaSection::surface(double x, bool upper) const {
   const double yt = half_thickness(x);
-  if (max_camber == 0)
-    return {std::clamp(x, 0.0, 1.0), upper ? yt : -yt};
+  if (max_camber == 0) return {std::clamp(x, 0.0, 1.0), upper ? yt : -yt};
   const double yc = camber(x), theta = std::atan(camber_slope(x));
   const double sx = yt * std::sin(theta), cy = yt * std::cos(theta);
   x = std::clamp(x, 0.0, 1.0);
@@ -198,4 +188,4 @@ double naca_camber(const std::string& airfoil, double x) {
   return parse_naca(airfoil, true).camber(x);
 }
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

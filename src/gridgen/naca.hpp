@@ -17,10 +17,10 @@ enum class NacaFamily { FourDigit, Series65A };
 struct NacaSection {
   NacaFamily family = NacaFamily::FourDigit;
   std::string name = "0012";
-  double max_camber = 0;   // m, fraction of chord (4-digit first digit / 100)
-  double camber_pos = 0;   // p, fraction of chord (4-digit second digit / 10)
-  double thickness = 0.12; // t, fraction of chord
-  bool sharp_te = true;    // 4-digit only; 65A sections are always closed (see naca.cpp)
+  double max_camber = 0;    // m, fraction of chord (4-digit first digit / 100)
+  double camber_pos = 0;    // p, fraction of chord (4-digit second digit / 10)
+  double thickness = 0.12;  // t, fraction of chord
+  bool sharp_te = true;     // 4-digit only; 65A sections are always closed (see naca.cpp)
 
   bool symmetric() const { return max_camber == 0; }
   // Half-thickness y_t(x) measured normal to the camber line, x in [0, 1] (clamped).
@@ -48,4 +48,4 @@ double naca_camber(const std::string& airfoil, double x);
 // 0.2969√x − 0.1260x − 0.3516x² + 0.2843x³ − 0.1015x⁴ near x = 1.00893.
 double naca4_closing_chord();
 
-} // namespace sg::gridgen
+}  // namespace sg::gridgen

@@ -15,28 +15,25 @@
 namespace sg {
 namespace {
 
-constexpr std::size_t kMaxName = 32; // CGNS node names
+constexpr std::size_t kMaxName = 32;  // CGNS node names
 
 // Throws InputError naming the file and the step, with the library's own message.
 void check(int ier, const std::string& path, const std::string& what) {
-  if (ier != CG_OK)
-    input_error("{}: {}: {}", path, what, cg_get_error());
+  if (ier != CG_OK) input_error("{}: {}: {}", path, what, cg_get_error());
 }
 
 // An open CGNS file, closed on every exit path.
 class CgFile {
-public:
+ public:
   CgFile(const std::string& file, int mode, const std::string& path) {
-    if (mode == CG_MODE_WRITE)
-      check(cg_set_file_type(CG_FILE_HDF5), path, "selecting HDF5");
+    if (mode == CG_MODE_WRITE) check(cg_set_file_type(CG_FILE_HDF5), path, "selecting HDF5");
     check(cg_open(file.c_str(), mode, &fn_), path,
           mode == CG_MODE_WRITE ? "cannot create " + file : std::string("cannot open as CGNS"));
   }
   CgFile(const CgFile&) = delete;
   CgFile& operator=(const CgFile&) = delete;
   ~CgFile() {
-    if (fn_ >= 0)
-      cg_close(fn_);
+    if (fn_ >= 0) cg_close(fn_);
   }
   int fn() const { return fn_; }
   void close(const std::string& path) {
@@ -45,7 +42,7 @@ public:
     check(ier, path, "closing");
   }
 
-private:
+ private:
   int fn_ = -1;
 };
 
@@ -71,12 +68,12 @@ std::string unique_name(std::string wanted, const char* fallback, std::set<std::
 
 CGNS_ENUMT(BCType_t) cgns_bc(BcType t) {
   switch (t) {
-  case BcType::Wall:
-    return CGNS_ENUMV(BCWallInviscid);
-  case BcType::Farfield:
-    return CGNS_ENUMV(BCFarfield);
-  case BcType::Symmetry:
-    return CGNS_ENUMV(BCSymmetryPlane);
+    case BcType::Wall:
+      return CGNS_ENUMV(BCWallInviscid);
+    case BcType::Farfield:
+      return CGNS_ENUMV(BCFarfield);
+    case BcType::Symmetry:
+      return CGNS_ENUMV(BCSymmetryPlane);
   }
   return CGNS_ENUMV(BCTypeNull);
 }
@@ -94,20 +91,23 @@ void check_writable(const std::string& path, const Grid& g, const std::vector<Ce
   for (std::size_t b = 0; b < g.blocks.size(); ++b) {
     const std::string& name = g.blocks[b].name;
     if (!valid_name(name) || !zones.insert(name).second)
-      input_error("{}: block {} name '{}' cannot be a CGNS zone name (expected 1-32 characters, "
-                  "no '/', unique)",
-                  path, b + 1, name);
+      input_error(
+          "{}: block {} name '{}' cannot be a CGNS zone name (expected 1-32 characters, "
+          "no '/', unique)",
+          path, b + 1, name);
   }
   for (const auto& p : g.patches) {
     if (!p.name.empty() && !valid_name(p.name))
-      input_error("{}: patch name '{}' cannot be a CGNS family name (expected 1-32 characters, "
-                  "no '/')",
-                  path, p.name);
+      input_error(
+          "{}: patch name '{}' cannot be a CGNS family name (expected 1-32 characters, "
+          "no '/')",
+          path, p.name);
     // Families and zones are children of the same base node.
     if (zones.count(p.name))
-      input_error("{}: patch name '{}' is also a block name; CGNS keeps families and zones in one "
-                  "namespace, expected distinct names",
-                  path, p.name);
+      input_error(
+          "{}: patch name '{}' is also a block name; CGNS keeps families and zones in one "
+          "namespace, expected distinct names",
+          path, p.name);
   }
   for (const auto& f : fields) {
     if (!valid_name(f.name))
@@ -123,18 +123,16 @@ void check_writable(const std::string& path, const Grid& g, const std::vector<Ce
 }
 
 struct Writer {
-  const std::string& path; // for messages; the data go to the temporary file
+  const std::string& path;  // for messages; the data go to the temporary file
   const Grid& g;
   int fn = 0, base = 0;
 
   void families() const {
-    std::map<std::string, std::optional<BcType>> kinds; // nullopt: used with several kinds
+    std::map<std::string, std::optional<BcType>> kinds;  // nullopt: used with several kinds
     for (const auto& p : g.patches) {
-      if (p.name.empty())
-        continue;
+      if (p.name.empty()) continue;
       auto [it, fresh] = kinds.emplace(p.name, p.type);
-      if (!fresh && it->second != p.type)
-        it->second.reset();
+      if (!fresh && it->second != p.type) it->second.reset();
     }
     for (const auto& [name, kind] : kinds) {
       int fam = 0, fambc = 0;
@@ -165,8 +163,7 @@ struct Writer {
     static const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
     std::vector<double> c(bl.nodes.size());
     for (int d = 0; d < 3; ++d) {
-      for (std::size_t n = 0; n < c.size(); ++n)
-        c[n] = bl.nodes[n][d];
+      for (std::size_t n = 0; n < c.size(); ++n) c[n] = bl.nodes[n][d];
       int id = 0;
       check(cg_coord_write(fn, base, z, CGNS_ENUMV(RealDouble), names[d], c.data(), &id), path,
             what);
@@ -177,8 +174,7 @@ struct Writer {
   void bcs(int b, int z) const {
     std::set<std::string> used;
     for (const auto& p : g.patches) {
-      if (p.block != b)
-        continue;
+      if (p.block != b) continue;
       const std::string name = unique_name(p.name, bc_name(p.type), used);
       const std::string what = fmt::format("writing BC {} of zone {}", name, g.blocks[b].name);
       cgsize_t pnts[6];
@@ -187,8 +183,7 @@ struct Writer {
       check(cg_boco_write(fn, base, z, name.c_str(), cgns_bc(p.type), CGNS_ENUMV(PointRange), 2,
                           pnts, &bc),
             path, what);
-      if (p.name.empty())
-        continue;
+      if (p.name.empty()) continue;
       check(cg_goto(fn, base, "Zone_t", z, "ZoneBC_t", 1, "BC_t", bc, "end"), path, what);
       check(cg_famname_write(p.name.c_str()), path, what);
     }
@@ -197,8 +192,7 @@ struct Writer {
   void connections(int b, int z) const {
     std::set<std::string> used;
     for (const auto& c : g.connections) {
-      if (c.block_a != b)
-        continue;
+      if (c.block_a != b) continue;
       const std::string name = unique_name(c.name, "Connection", used);
       cgsize_t range[6], donor[6];
       to_cgns(c.range_a, range);
@@ -211,8 +205,7 @@ struct Writer {
   }
 
   void solution(int b, int z, const std::vector<CellField>& fields) const {
-    if (fields.empty())
-      return;
+    if (fields.empty()) return;
     const std::string what = "writing the solution of zone " + g.blocks[b].name;
     int sol = 0;
     check(cg_sol_write(fn, base, z, "FlowSolution", CGNS_ENUMV(CellCenter), &sol), path, what);
@@ -229,25 +222,25 @@ struct Writer {
 
 std::optional<BcType> sg_bc(CGNS_ENUMT(BCType_t) t) {
   switch (t) {
-  case CGNS_ENUMV(BCWall):
-  case CGNS_ENUMV(BCWallInviscid):
-  case CGNS_ENUMV(BCWallViscous):
-  case CGNS_ENUMV(BCWallViscousHeatFlux):
-  case CGNS_ENUMV(BCWallViscousIsothermal):
-    return BcType::Wall;
-  case CGNS_ENUMV(BCFarfield):
-  case CGNS_ENUMV(BCInflow):
-  case CGNS_ENUMV(BCInflowSubsonic):
-  case CGNS_ENUMV(BCInflowSupersonic):
-  case CGNS_ENUMV(BCOutflow):
-  case CGNS_ENUMV(BCOutflowSubsonic):
-  case CGNS_ENUMV(BCOutflowSupersonic):
-  case CGNS_ENUMV(BCExtrapolate):
-    return BcType::Farfield;
-  case CGNS_ENUMV(BCSymmetryPlane):
-    return BcType::Symmetry;
-  default:
-    return std::nullopt;
+    case CGNS_ENUMV(BCWall):
+    case CGNS_ENUMV(BCWallInviscid):
+    case CGNS_ENUMV(BCWallViscous):
+    case CGNS_ENUMV(BCWallViscousHeatFlux):
+    case CGNS_ENUMV(BCWallViscousIsothermal):
+      return BcType::Wall;
+    case CGNS_ENUMV(BCFarfield):
+    case CGNS_ENUMV(BCInflow):
+    case CGNS_ENUMV(BCInflowSubsonic):
+    case CGNS_ENUMV(BCInflowSupersonic):
+    case CGNS_ENUMV(BCOutflow):
+    case CGNS_ENUMV(BCOutflowSubsonic):
+    case CGNS_ENUMV(BCOutflowSupersonic):
+    case CGNS_ENUMV(BCExtrapolate):
+      return BcType::Farfield;
+    case CGNS_ENUMV(BCSymmetryPlane):
+      return BcType::Symmetry;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -271,19 +264,18 @@ void check_inside(const std::string& path, const Block& b, const cgsize_t r[6],
   for (int d = 0; d < 3; ++d)
     for (const cgsize_t v : {r[d], r[3 + d]})
       if (v < 1 || v > cgsize_t(b.cells[d]) + 1)
-        input_error("{}: zone '{}': {} range {} lies outside the zone (nodes 1..{} x 1..{} x "
-                    "1..{})",
-                    path, b.name, what, str(r), b.cells.i + 1, b.cells.j + 1, b.cells.k + 1);
+        input_error(
+            "{}: zone '{}': {} range {} lies outside the zone (nodes 1..{} x 1..{} x "
+            "1..{})",
+            path, b.name, what, str(r), b.cells.i + 1, b.cells.j + 1, b.cells.k + 1);
 }
 
 bool on_a_face(const Block& b, const FaceRange& r) {
   int fixed = 0;
   for (int d = 0; d < 3; ++d) {
     const int lo = std::min(r.begin[d], r.end[d]), hi = std::max(r.begin[d], r.end[d]);
-    if (lo < 0 || hi > b.cells[d])
-      return false;
-    if (lo == hi)
-      fixed += lo == 0 || lo == b.cells[d] ? 1 : 2;
+    if (lo < 0 || hi > b.cells[d]) return false;
+    if (lo == hi) fixed += lo == 0 || lo == b.cells[d] ? 1 : 2;
   }
   return fixed == 1;
 }
@@ -294,15 +286,14 @@ struct Reader {
   const std::string& path;
   int fn = 0, base = 1;
   Grid g;
-  std::vector<int> block_of_zone; // CGNS zone index - 1 -> block
+  std::vector<int> block_of_zone;  // CGNS zone index - 1 -> block
   std::map<std::string, int> block_by_name;
   std::map<std::string, CGNS_ENUMT(BCType_t)> family_bc;
 
   void read_base() {
     int nbases = 0;
     check(cg_nbases(fn, &nbases), path, "reading bases");
-    if (nbases < 1)
-      input_error("{}: no CGNS base", path);
+    if (nbases < 1) input_error("{}: no CGNS base", path);
     char name[kMaxName + 1];
     int cell_dim = 0, phys_dim = 0;
     check(cg_base_read(fn, base, name, &cell_dim, &phys_dim), path, "reading the base");
@@ -319,8 +310,7 @@ struct Reader {
       int nbc = 0, ngeo = 0;
       check(cg_family_read(fn, base, f, name, &nbc, &ngeo), path, "reading families");
       CGNS_ENUMT(BCType_t) t{};
-      if (nbc > 0 && cg_fambc_read(fn, base, f, 1, bcname, &t) == CG_OK)
-        family_bc[name] = t;
+      if (nbc > 0 && cg_fambc_read(fn, base, f, 1, bcname, &t) == CG_OK) family_bc[name] = t;
     }
   }
 
@@ -343,8 +333,7 @@ struct Reader {
     for (int d = 0; d < 3; ++d) {
       check(cg_coord_read(fn, base, z, names[d], CGNS_ENUMV(RealDouble), lo, hi, c.data()), path,
             fmt::format("zone '{}': reading {}", name, names[d]));
-      for (std::size_t n = 0; n < c.size(); ++n)
-        b.nodes[n][d] = c[n];
+      for (std::size_t n = 0; n < c.size(); ++n) b.nodes[n][d] = c[n];
     }
     ordinal = 0;
     if (cg_goto(fn, base, "Zone_t", z, "end") == CG_OK && cg_ordinal_read(&ordinal) != CG_OK)
@@ -356,8 +345,7 @@ struct Reader {
   void read_zones() {
     int nzones = 0;
     check(cg_nzones(fn, base, &nzones), path, "reading zones");
-    if (nzones < 1)
-      input_error("{}: no zones in the first base", path);
+    if (nzones < 1) input_error("{}: no zones in the first base", path);
     std::vector<Block> blocks;
     std::vector<int> ordinals;
     for (int z = 1; z <= nzones; ++z) {
@@ -384,27 +372,26 @@ struct Reader {
                        const char* bc) const {
     int dir = -1;
     switch (loc) {
-    case CGNS_ENUMV(Vertex):
-      return;
-    case CGNS_ENUMV(IFaceCenter):
-      dir = 0;
-      break;
-    case CGNS_ENUMV(JFaceCenter):
-      dir = 1;
-      break;
-    case CGNS_ENUMV(KFaceCenter):
-      dir = 2;
-      break;
-    default:
-      input_error("{}: zone '{}': BC '{}' is given at {}, expected Vertex or I/J/KFaceCenter", path,
-                  zone, bc, GridLocationName[loc]);
+      case CGNS_ENUMV(Vertex):
+        return;
+      case CGNS_ENUMV(IFaceCenter):
+        dir = 0;
+        break;
+      case CGNS_ENUMV(JFaceCenter):
+        dir = 1;
+        break;
+      case CGNS_ENUMV(KFaceCenter):
+        dir = 2;
+        break;
+      default:
+        input_error("{}: zone '{}': BC '{}' is given at {}, expected Vertex or I/J/KFaceCenter",
+                    path, zone, bc, GridLocationName[loc]);
     }
     for (int d = 0; d < 3; ++d) {
-      if (d == dir)
-        continue;
+      if (d == dir) continue;
       const cgsize_t lo = std::min(r[d], r[3 + d]), hi = std::max(r[d], r[3 + d]);
       r[d] = lo;
-      r[3 + d] = hi + 1; // the far node of the last cell
+      r[3 + d] = hi + 1;  // the far node of the last cell
     }
   }
 
@@ -419,9 +406,10 @@ struct Reader {
     }
     const auto kind = sg_bc(t);
     if (!kind)
-      input_error("{}: zone '{}': BC '{}' has type {}, expected a wall, far-field (farfield, "
-                  "inflow, outflow, extrapolate) or symmetry-plane type",
-                  path, zone, bc, BCTypeName[t]);
+      input_error(
+          "{}: zone '{}': BC '{}' has type {}, expected a wall, far-field (farfield, "
+          "inflow, outflow, extrapolate) or symmetry-plane type",
+          path, zone, bc, BCTypeName[t]);
     return *kind;
   }
 
@@ -442,9 +430,10 @@ struct Reader {
                          &normal_type, &ndataset),
             path, what);
       if (ptset != CGNS_ENUMV(PointRange) || npnts != 2)
-        input_error("{}: zone '{}': BC '{}' uses {}, expected a PointRange (point lists are not "
-                    "supported)",
-                    path, b.name, name, PointSetTypeName[ptset]);
+        input_error(
+            "{}: zone '{}': BC '{}' uses {}, expected a PointRange (point lists are not "
+            "supported)",
+            path, b.name, name, PointSetTypeName[ptset]);
       check(cg_boco_read(fn, base, z, bc, pnts, nullptr), path, what);
       check_inside(path, b, pnts, fmt::format("BC '{}'", name));
       check(cg_boco_gridlocation_read(fn, base, z, bc, &loc), path, what);
@@ -465,8 +454,7 @@ struct Reader {
     const std::string& zone = g.blocks[block_of_zone[z - 1]].name;
     int n = 0;
     check(cg_nconns(fn, base, z, &n), path, fmt::format("zone '{}': reading connectivity", zone));
-    if (n == 0)
-      return;
+    if (n == 0) return;
     char name[kMaxName + 1], donor[kMaxName + 1];
     CGNS_ENUMT(GridLocation_t) loc{};
     CGNS_ENUMT(GridConnectivityType_t) type{};
@@ -477,9 +465,10 @@ struct Reader {
     check(cg_conn_info(fn, base, z, 1, name, &loc, &type, &ptset, &npnts, donor, &donor_zone,
                        &donor_ptset, &donor_type, &ndonor),
           path, fmt::format("zone '{}': reading connectivity", zone));
-    input_error("{}: zone '{}': connectivity '{}' ({}) is not supported, expected "
-                "GridConnectivity1to1_t",
-                path, zone, name, GridConnectivityTypeName[type]);
+    input_error(
+        "{}: zone '{}': connectivity '{}' ({}) is not supported, expected "
+        "GridConnectivity1to1_t",
+        path, zone, name, GridConnectivityTypeName[type]);
   }
 
   void read_connections(int z) {
@@ -507,9 +496,10 @@ struct Reader {
           std::is_permutation(std::begin(t), std::end(t), std::begin(kAxes),
                               [](int a, int b) { return std::abs(a) == std::abs(b); });
       if (!permutation)
-        input_error("{}: zone '{}': connection '{}' has transform [{},{},{}], expected a signed "
-                    "permutation of 1,2,3",
-                    path, zone, name, t[0], t[1], t[2]);
+        input_error(
+            "{}: zone '{}': connection '{}' has transform [{},{},{}], expected a signed "
+            "permutation of 1,2,3",
+            path, zone, name, t[0], t[1], t[2]);
       g.connections.push_back(
           {block, it->second, from_cgns(range), from_cgns(donor_range), {t[0], t[1], t[2]}, name});
     }
@@ -532,25 +522,23 @@ struct Reader {
             return o.block_a == r.block_a && o.block_b == r.block_b &&
                    same_range(o.range_a, r.range_a);
           });
-      if (!present)
-        g.connections.push_back(r);
+      if (!present) g.connections.push_back(r);
     }
   }
 };
 
-} // namespace
+}  // namespace
 
 void write_cgns(const std::string& path, const Grid& g, const std::vector<CellField>& fields) {
   check_writable(path, g, fields);
   detail::write_atomically(path, [&](const std::string& tmp) {
-    std::remove(tmp.c_str()); // a stale temporary from a crashed run
+    std::remove(tmp.c_str());  // a stale temporary from a crashed run
     CgFile file(tmp, CG_MODE_WRITE, path);
     Writer w{path, g, file.fn()};
     check(cg_base_write(file.fn(), "Base", 3, 3, &w.base), path, "writing the base");
     w.families();
     std::vector<int> zones;
-    for (int b = 0; b < int(g.blocks.size()); ++b)
-      zones.push_back(w.zone(b));
+    for (int b = 0; b < int(g.blocks.size()); ++b) zones.push_back(w.zone(b));
     for (int b = 0; b < int(g.blocks.size()); ++b) {
       w.bcs(b, zones[b]);
       w.connections(b, zones[b]);
@@ -562,11 +550,9 @@ void write_cgns(const std::string& path, const Grid& g, const std::vector<CellFi
 
 Grid read_cgns(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    input_error("{}: no such file", path);
+  if (!std::filesystem::is_regular_file(path, ec)) input_error("{}: no such file", path);
   int file_type = 0;
-  if (cg_is_cgns(path.c_str(), &file_type) != CG_OK)
-    input_error("{}: not a CGNS file", path);
+  if (cg_is_cgns(path.c_str(), &file_type) != CG_OK) input_error("{}: not a CGNS file", path);
   CgFile file(path, CG_MODE_READ, path);
   Reader r{path, file.fn()};
   r.read_base();
@@ -581,4 +567,4 @@ Grid read_cgns(const std::string& path) {
   return std::move(r.g);
 }
 
-} // namespace sg
+}  // namespace sg

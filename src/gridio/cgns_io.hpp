@@ -32,4 +32,4 @@ void write_cgns(const std::string& path, const Grid& g, const std::vector<CellFi
 // InputError naming the file and zone. The result is not validated: call validate_topology.
 Grid read_cgns(const std::string& path);
 
-} // namespace sg
+}  // namespace sg

@@ -14,7 +14,8 @@ std::string read_file_bytes(const std::string& path);
 
 // Runs write(tmp) for tmp = `<path>.tmp`, then renames tmp onto path. If write throws or the
 // rename fails, tmp is removed and `path` is left as it was.
-template <class Write> void write_atomically(const std::string& path, Write&& write) {
+template <class Write>
+void write_atomically(const std::string& path, Write&& write) {
   const std::string tmp = path + ".tmp";
   try {
     write(tmp);
@@ -31,17 +32,16 @@ template <class Write> void write_atomically(const std::string& path, Write&& wr
 }
 
 // write_atomically for stream writers: opens the binary stream, checks it after flushing.
-template <class Write> void write_stream_atomically(const std::string& path, Write&& write) {
+template <class Write>
+void write_stream_atomically(const std::string& path, Write&& write) {
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      input_error("{}: cannot create {}", path, tmp);
+    if (!out) input_error("{}: cannot create {}", path, tmp);
     write(out);
     out.flush();
     out.close();
-    if (out.fail())
-      input_error("{}: writing {} failed (disk full?)", path, tmp);
+    if (out.fail()) input_error("{}: writing {} failed (disk full?)", path, tmp);
   });
 }
 
-} // namespace sg::detail
+}  // namespace sg::detail

@@ -34,8 +34,7 @@ float load_f32(const char* p) {
 }
 
 void store_u32(std::string& out, std::uint32_t v) {
-  for (int s = 0; s < 32; s += 8)
-    out.push_back(char((v >> s) & 0xff));
+  for (int s = 0; s < 32; s += 8) out.push_back(char((v >> s) & 0xff));
 }
 void store_i32(std::string& out, std::int32_t v) {
   store_u32(out, std::bit_cast<std::uint32_t>(v));
@@ -54,8 +53,7 @@ std::size_t node_count(Index3 n) {
 
 std::size_t total_nodes(const std::vector<Index3>& dims) {
   std::size_t n = 0;
-  for (const auto& d : dims)
-    n += node_count(d);
+  for (const auto& d : dims) n += node_count(d);
   return n;
 }
 
@@ -80,14 +78,12 @@ Block empty_block(int b, Index3 nodes) {
 }
 
 // Plot3D stores all x, then all y, then all z of a block; value(n) returns the n-th of those.
-template <class Value> void fill_block(Block& b, Value&& value) {
+template <class Value>
+void fill_block(Block& b, Value&& value) {
   const std::size_t n = b.nodes.size();
-  for (std::size_t p = 0; p < n; ++p)
-    b.nodes[p].x = value(p);
-  for (std::size_t p = 0; p < n; ++p)
-    b.nodes[p].y = value(n + p);
-  for (std::size_t p = 0; p < n; ++p)
-    b.nodes[p].z = value(2 * n + p);
+  for (std::size_t p = 0; p < n; ++p) b.nodes[p].x = value(p);
+  for (std::size_t p = 0; p < n; ++p) b.nodes[p].y = value(n + p);
+  for (std::size_t p = 0; p < n; ++p) b.nodes[p].z = value(2 * n + p);
 }
 
 // NaN or infinite coordinates (a damaged file, or bytes read as the wrong type) would pass into
@@ -142,9 +138,10 @@ Grid read_raw(const std::string& path, const std::string& bytes) {
     input_error("{}: header gives {} blocks, expected at least 1 (not a Plot3D file?)", path,
                 nblocks);
   if (std::uint64_t(bytes.size()) < 4 + 12 * std::uint64_t(nblocks))
-    input_error("{}: file ends inside the block dimensions (header gives {} blocks; not a "
-                "little-endian Plot3D file?)",
-                path, nblocks);
+    input_error(
+        "{}: file ends inside the block dimensions (header gives {} blocks; not a "
+        "little-endian Plot3D file?)",
+        path, nblocks);
   std::vector<Index3> dims;
   for (int b = 0; b < nblocks; ++b) {
     const char* p = bytes.data() + 4 + 12 * b;
@@ -159,13 +156,12 @@ Grid read_raw(const std::string& path, const std::string& bytes) {
 // ---- Fortran unformatted: each record framed by its int32 byte length -----------------------
 
 struct Record {
-  std::string_view data; // what the file holds of it
-  std::size_t declared;  // length in the leading marker
+  std::string_view data;  // what the file holds of it
+  std::size_t declared;   // length in the leading marker
 };
 
 bool looks_fortran(const std::string& bytes) {
-  if (bytes.size() < 8)
-    return false;
+  if (bytes.size() < 8) return false;
   const std::int64_t len = load_i32(bytes.data());
   return (len == 4 || len == 12) && bytes.size() >= std::size_t(len) + 8 &&
          load_i32(bytes.data() + 4 + len) == len;
@@ -178,10 +174,9 @@ std::vector<Record> fortran_records(const std::string& path, const std::string& 
     if (bytes.size() - pos < 4)
       input_error("{}: {} bytes of trailing data after the last record", path, bytes.size() - pos);
     const std::int64_t len = load_i32(bytes.data() + pos);
-    if (len < 0)
-      input_error("{}: corrupt Fortran record marker {} at byte {}", path, len, pos);
+    if (len < 0) input_error("{}: corrupt Fortran record marker {} at byte {}", path, len, pos);
     const std::size_t body = pos + 4;
-    if (body + len + 4 > bytes.size()) { // truncated: keep what is there for the message
+    if (body + len + 4 > bytes.size()) {  // truncated: keep what is there for the message
       records.push_back({std::string_view(bytes).substr(body), std::size_t(len)});
       break;
     }
@@ -199,8 +194,7 @@ std::vector<Index3> fortran_dims(const std::string& path, const std::vector<Reco
   // A 12-byte first record is the single-block variant without the nblocks record.
   const bool single = recs[0].declared == 12;
   const std::int64_t nblocks = single ? 1 : load_i32(recs[0].data.data());
-  if (nblocks < 1)
-    input_error("{}: header gives {} blocks, expected at least 1", path, nblocks);
+  if (nblocks < 1) input_error("{}: header gives {} blocks, expected at least 1", path, nblocks);
   const std::size_t d = single ? 0 : 1;
   if (recs.size() <= d || recs[d].data.size() != 12 * std::size_t(nblocks) ||
       recs[d].declared != recs[d].data.size())
@@ -224,9 +218,10 @@ int fortran_precision(const std::string& path, const std::vector<Index3>& dims,
     if (first.declared == 3 * n * size || first.declared == n * size ||
         first.declared == 3 * all * size)
       return size;
-  input_error("{}: block 1: coordinate record of {} bytes, expected 3*{}*8 (float64) or 3*{}*4 "
-              "(float32)",
-              path, first.declared, n, n);
+  input_error(
+      "{}: block 1: coordinate record of {} bytes, expected 3*{}*8 (float64) or 3*{}*4 "
+      "(float32)",
+      path, first.declared, n, n);
 }
 
 Grid read_fortran(const std::string& path, const std::string& bytes) {
@@ -238,8 +233,7 @@ Grid read_fortran(const std::string& path, const std::string& bytes) {
                 node_count(dims[0]));
   const int size = fortran_precision(path, dims, recs[next]);
   std::string data;
-  for (std::size_t r = next; r < recs.size(); ++r)
-    data.append(recs[r].data);
+  for (std::size_t r = next; r < recs.size(); ++r) data.append(recs[r].data);
   Grid g = decode_binary(path, dims, data, size);
   if (recs.back().data.size() != recs.back().declared)
     input_error("{}: the last Fortran record is truncated ({} of {} bytes)", path,
@@ -257,15 +251,13 @@ bool looks_ascii(const std::string& bytes) {
 }
 
 class Tokens {
-public:
+ public:
   explicit Tokens(std::string_view s) : s_(s) {}
   // Next token, empty at the end. Commas separate like blanks (Fortran list-directed output).
   std::string_view next() {
-    while (pos_ < s_.size() && is_blank(s_[pos_]))
-      ++pos_;
+    while (pos_ < s_.size() && is_blank(s_[pos_])) ++pos_;
     const std::size_t start = pos_;
-    while (pos_ < s_.size() && !is_blank(s_[pos_]))
-      ++pos_;
+    while (pos_ < s_.size() && !is_blank(s_[pos_])) ++pos_;
     return s_.substr(start, pos_ - start);
   }
   std::size_t line() const { return 1 + std::count(s_.begin(), s_.begin() + pos_, '\n'); }
@@ -273,12 +265,11 @@ public:
   std::size_t count_left() const {
     Tokens rest(s_.substr(pos_));
     std::size_t n = 0;
-    while (!rest.next().empty())
-      ++n;
+    while (!rest.next().empty()) ++n;
     return n;
   }
 
-private:
+ private:
   static bool is_blank(char c) {
     return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ',';
   }
@@ -294,11 +285,9 @@ bool parse_int(std::string_view tok, std::int64_t& v) {
 // Accepts Fortran's 1.0D+00 as well as 1.0e+00 and a leading '+'.
 bool parse_real(std::string_view tok, real& v) {
   char buf[64];
-  if (tok.empty() || tok.size() >= sizeof buf)
-    return false;
+  if (tok.empty() || tok.size() >= sizeof buf) return false;
   std::size_t n = 0;
-  for (char c : tok.substr(tok[0] == '+' ? 1 : 0))
-    buf[n++] = (c == 'd' || c == 'D') ? 'e' : c;
+  for (char c : tok.substr(tok[0] == '+' ? 1 : 0)) buf[n++] = (c == 'd' || c == 'D') ? 'e' : c;
   const auto [end, ec] = std::from_chars(buf, buf + n, v);
   return ec == std::errc() && end == buf + n;
 }
@@ -306,8 +295,7 @@ bool parse_real(std::string_view tok, real& v) {
 std::int64_t ascii_int(const std::string& path, Tokens& t, const std::string& what) {
   const std::string_view tok = t.next();
   std::int64_t v = 0;
-  if (tok.empty())
-    input_error("{}: file ends before the {}", path, what);
+  if (tok.empty()) input_error("{}: file ends before the {}", path, what);
   if (!parse_int(tok, v))
     input_error("{}: line {}: '{}' is not an integer ({})", path, t.line(), tok, what);
   return v;
@@ -316,8 +304,7 @@ std::int64_t ascii_int(const std::string& path, Tokens& t, const std::string& wh
 Grid read_ascii(const std::string& path, const std::string& bytes) {
   Tokens t(bytes);
   const std::int64_t nblocks = ascii_int(path, t, "number of blocks");
-  if (nblocks < 1)
-    input_error("{}: {} blocks, expected at least 1", path, nblocks);
+  if (nblocks < 1) input_error("{}: {} blocks, expected at least 1", path, nblocks);
   std::vector<Index3> dims;
   for (int b = 0; b < nblocks; ++b) {
     const std::string what = fmt::format("dimensions of block {} of {}", b + 1, nblocks);
@@ -333,15 +320,13 @@ Grid read_ascii(const std::string& path, const std::string& bytes) {
                   got);
     };
     // Every number takes at least two bytes: no allocation for a header the file cannot back.
-    if (3 * n > t.bytes_left() / 2 + 1)
-      truncated(t.count_left());
+    if (3 * n > t.bytes_left() / 2 + 1) truncated(t.count_left());
     Block block = empty_block(b, dims[b]);
     std::size_t got = 0;
     fill_block(block, [&](std::size_t) {
       const std::string_view tok = t.next();
       real v = 0;
-      if (tok.empty())
-        truncated(got);
+      if (tok.empty()) truncated(got);
       if (!parse_real(tok, v))
         input_error("{}: line {}: '{}' is not a number (block {} coordinates)", path, t.line(), tok,
                     b + 1);
@@ -374,16 +359,14 @@ void write_fortran(std::ostream& out, const std::string& path, const Grid& g) {
   head.clear();
   for (const auto& b : g.blocks) {
     const Index3 n = b.node_dims();
-    for (int d = 0; d < 3; ++d)
-      store_i32(head, n[d]);
+    for (int d = 0; d < 3; ++d) store_i32(head, n[d]);
   }
   write_record(out, path, head);
   for (const auto& b : g.blocks) {
     std::string body;
     body.reserve(24 * b.nodes.size());
     for (int d = 0; d < 3; ++d)
-      for (const Vec3& p : b.nodes)
-        store_f64(body, p[d]);
+      for (const Vec3& p : b.nodes) store_f64(body, p[d]);
     write_record(out, path, body);
   }
 }
@@ -406,16 +389,13 @@ void write_ascii(std::ostream& out, const Grid& g) {
     }
 }
 
-} // namespace
+}  // namespace
 
 Grid read_plot3d(const std::string& path) {
   const std::string bytes = detail::read_file_bytes(path);
-  if (bytes.empty())
-    input_error("{}: file is empty", path);
-  if (looks_ascii(bytes))
-    return read_ascii(path, bytes);
-  if (looks_fortran(bytes))
-    return read_fortran(path, bytes);
+  if (bytes.empty()) input_error("{}: file is empty", path);
+  if (looks_ascii(bytes)) return read_ascii(path, bytes);
+  if (looks_fortran(bytes)) return read_fortran(path, bytes);
   return read_raw(path, bytes);
 }
 
@@ -428,4 +408,4 @@ void write_plot3d(const std::string& path, const Grid& g, bool binary) {
   });
 }
 
-} // namespace sg
+}  // namespace sg

@@ -17,4 +17,4 @@ Grid read_plot3d(const std::string& path);
 // it, so a failed write never leaves a partial file at `path`.
 void write_plot3d(const std::string& path, const Grid& g, bool binary = true);
 
-} // namespace sg
+}  // namespace sg

@@ -68,7 +68,8 @@ FlowParams make_flow_params(const CaseConfig& c) {
   fp.diss = c.dissipation;
   // On by default for the built-in airfoil grids (2D slabs), where it removes most of the lift
   // error of a far field at 20–30 chords.
-  fp.vortex.enabled = c.flow.farfield_vortex == 1 || (c.flow.farfield_vortex == -1 && c.grid.type == "naca");
+  fp.vortex.enabled =
+      c.flow.farfield_vortex == 1 || (c.flow.farfield_vortex == -1 && c.grid.type == "naca");
   fp.vortex.centre = c.reference.moment_point;
   return fp;
 }

@@ -1,12 +1,12 @@
 #include "io/config.hpp"
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 
@@ -123,8 +123,7 @@ class Section {
 // Applies "section.key=value" to the parsed table (values parsed as TOML, bare words as strings).
 void apply_override(toml::table& root, const std::string& ov, const std::string& file) {
   const auto eq = ov.find('=');
-  if (eq == std::string::npos || eq == 0)
-    input_error("--set {}: expected section.key=value", ov);
+  if (eq == std::string::npos || eq == 0) input_error("--set {}: expected section.key=value", ov);
   const std::string path = ov.substr(0, eq), value = ov.substr(eq + 1);
   const auto dot = path.rfind('.');
   if (dot == std::string::npos)
@@ -185,9 +184,10 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
       Section bs((*arr)[n].as_table(), fmt::format("grid.bc[{}]", n + 1), file);
       for (const char* required : {"face", "type"})
         if (!bs.has(required))
-          input_error("{}: [[grid.bc]] entry {} has no '{}' (expected face, type and optionally "
-                      "block, name)",
-                      file, n + 1, required);
+          input_error(
+              "{}: [[grid.bc]] entry {} has no '{}' (expected face, type and optionally "
+              "block, name)",
+              file, n + 1, required);
       bs.read("block", b.block, 1, 1 << 20);
       bs.read_choice("face", b.face, {"imin", "imax", "jmin", "jmax", "kmin", "kmax"});
       bs.read_choice("type", b.type, {"wall", "farfield", "symmetry"});
@@ -200,8 +200,10 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
   if (g.type != "naca" && g.file.empty())
     input_error("{}: grid.type = \"{}\" needs grid.file", file, g.type);
   if (g.type == "naca" && g.n_wake * 2 >= g.ni)
-    input_error("{}: grid.n_wake = {} leaves no cells on the airfoil; expected 2*n_wake < grid.ni "
-                "= {}", file, g.n_wake, g.ni);
+    input_error(
+        "{}: grid.n_wake = {} leaves no cells on the airfoil; expected 2*n_wake < grid.ni "
+        "= {}",
+        file, g.n_wake, g.ni);
 }
 
 }  // namespace
@@ -225,9 +227,10 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.read("name", c.name);
     for (const auto& [k, v] : root)
       if (std::string(k.str()) != "name" && !v.is_table() && !is_section(std::string(k.str())))
-        input_error("{}: unknown top-level key '{}' (expected name or the sections grid, flow, "
-                    "numerics, solver, multigrid, reference, output, time, motion, wall)",
-                    source, k.str());
+        input_error(
+            "{}: unknown top-level key '{}' (expected name or the sections grid, flow, "
+            "numerics, solver, multigrid, reference, output, time, motion, wall)",
+            source, k.str());
     s.finish();
   }
   read_grid(root, c.grid, source);
@@ -247,8 +250,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
   }
   {
     Section s(sub(root, "numerics", source), "numerics", source);
-    std::string kind =
-        c.dissipation.kind == DissipationParams::Kind::Matrix ? "matrix" : "scalar";
+    std::string kind = c.dissipation.kind == DissipationParams::Kind::Matrix ? "matrix" : "scalar";
     s.read_choice("dissipation", kind, {"matrix", "scalar"});
     c.dissipation.kind =
         kind == "matrix" ? DissipationParams::Kind::Matrix : DissipationParams::Kind::Scalar;
@@ -334,8 +336,11 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
   fs::path p(path);
   if (fs::is_directory(p)) p /= "case.toml";
   std::ifstream in(p);
-  if (!in) input_error("{}: cannot open the case file (expected a case directory with case.toml "
-                       "or a .toml file)", p.string());
+  if (!in)
+    input_error(
+        "{}: cannot open the case file (expected a case directory with case.toml "
+        "or a .toml file)",
+        p.string());
   std::stringstream ss;
   ss << in.rdbuf();
   CaseConfig c = parse_case(ss.str(), p.string(), overrides);

@@ -4,17 +4,17 @@
 #include <string>
 #include <vector>
 
-#include "solver/rk.hpp"
 #include "solver/forces.hpp"
+#include "solver/rk.hpp"
 #include "solver/steady.hpp"
 #include "unsteady/unsteady.hpp"
 
 namespace sg {
 
-struct BcSpec {  // for grid files without boundary conditions (Plot3D)
-  int block = 1;       // 1-based
-  std::string face;    // imin … kmax
-  std::string type;    // wall | farfield | symmetry
+struct BcSpec {      // for grid files without boundary conditions (Plot3D)
+  int block = 1;     // 1-based
+  std::string face;  // imin … kmax
+  std::string type;  // wall | farfield | symmetry
   std::string name;
 };
 
@@ -23,9 +23,9 @@ struct GridConfig {
   // built-in airfoil C grid
   std::string airfoil = "0012";
   bool sharp_te = true;
-  int ni = 192;     // cells along the C (airfoil and both wake branches)
-  int nj = 48;      // cells from the wall to the far field
-  int n_wake = 0;   // cells per wake branch; 0: ni/6
+  int ni = 192;    // cells along the C (airfoil and both wake branches)
+  int nj = 48;     // cells from the wall to the far field
+  int n_wake = 0;  // cells per wake branch; 0: ni/6
   double farfield = 25;
   double wall_spacing = 0;
   double span = 1;

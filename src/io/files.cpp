@@ -13,7 +13,8 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) input_error("{}: cannot write (check that the directory exists and is writable)", tmp);
+    if (!out)
+      input_error("{}: cannot write (check that the directory exists and is writable)", tmp);
     out.write(content.data(), std::streamsize(content.size()));
     out.flush();
     if (!out) input_error("{}: write failed (disk full?)", tmp);

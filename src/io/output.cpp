@@ -25,8 +25,8 @@ void write_surface_csv(const std::string& path, const std::vector<SurfacePoint>&
 
 void write_solution_cgns(const std::string& path, const Grid& g, const Level& fine,
                          const FlowParams& fp) {
-  const char* names[] = {"Density", "VelocityX", "VelocityY", "VelocityZ", "Pressure", "Mach",
-                         "CoefPressure"};
+  const char* names[] = {"Density",  "VelocityX", "VelocityY",   "VelocityZ",
+                         "Pressure", "Mach",      "CoefPressure"};
   std::vector<CellField> fields(7);
   for (int f = 0; f < 7; ++f) fields[f].name = names[f];
   for (const auto& b : fine.blocks) {
@@ -38,7 +38,12 @@ void write_solution_cgns(const std::string& path, const Grid& g, const Level& fi
         for (int i = 0; i < L.n.i; ++i, ++n) {
           const Primitive pr = to_primitive(b.W.at(L.idx(i, j, k)), fp.gas);
           const real c = sound_speed(pr.rho, pr.p, fp.gas);
-          const double vals[7] = {pr.rho, pr.q.x, pr.q.y, pr.q.z, pr.p, norm(pr.q) / c,
+          const double vals[7] = {pr.rho,
+                                  pr.q.x,
+                                  pr.q.y,
+                                  pr.q.z,
+                                  pr.p,
+                                  norm(pr.q) / c,
                                   pressure_coefficient(pr.p, fp.inf)};
           for (int f = 0; f < 7; ++f) v[f][n] = vals[f];
         }

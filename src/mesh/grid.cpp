@@ -14,9 +14,12 @@ namespace sg {
 
 const char* bc_name(BcType t) {
   switch (t) {
-    case BcType::Wall: return "wall";
-    case BcType::Farfield: return "farfield";
-    case BcType::Symmetry: return "symmetry";
+    case BcType::Wall:
+      return "wall";
+    case BcType::Farfield:
+      return "farfield";
+    case BcType::Symmetry:
+      return "symmetry";
   }
   return "?";
 }
@@ -30,8 +33,10 @@ long Grid::cell_count() const {
 FaceRange whole_face(const Block& b, Side s) {
   const int d = side_dir(s);
   FaceRange r{{0, 0, 0}, b.cells};
-  if (side_high(s)) r.begin[d] = b.cells[d];
-  else r.end[d] = 0;
+  if (side_high(s))
+    r.begin[d] = b.cells[d];
+  else
+    r.end[d] = 0;
   return r;
 }
 
@@ -60,8 +65,7 @@ int transform_sign(int t) {
 bool valid_transform(const std::array<int, 3>& t) {
   bool seen[3] = {false, false, false};
   for (int x : t) {
-    if (x == 0 || std::abs(x) > 3 || seen[std::abs(x) - 1])
-      return false;
+    if (x == 0 || std::abs(x) > 3 || seen[std::abs(x) - 1]) return false;
     seen[std::abs(x) - 1] = true;
   }
   return true;
@@ -117,8 +121,7 @@ std::string range_problem(const Block& b, const FaceRange& r, Side& side) {
                          b.cells.i, b.cells.j, b.cells.k);
   int fixed = -1, nfixed = 0;
   for (int d = 0; d < 3; ++d)
-    if (lo[d] == hi[d])
-      ++nfixed, fixed = d;
+    if (lo[d] == hi[d]) ++nfixed, fixed = d;
   if (nfixed != 1)
     return fmt::format("range {} is not a face range (expected exactly one fixed index)", str(r));
   if (lo[fixed] != 0 && lo[fixed] != b.cells[fixed])
@@ -132,8 +135,8 @@ struct FaceView {
   int block = 0;
   Side side = Side::IMin;
   int dir = 0, t1 = 1, t2 = 2;
-  int fixed = 0;      // node index along dir
-  int nu = 0, nv = 0; // cells along t1, t2
+  int fixed = 0;       // node index along dir
+  int nu = 0, nv = 0;  // cells along t1, t2
 
   Index3 node(int u, int v) const {
     Index3 p;
@@ -146,8 +149,7 @@ struct FaceView {
   // The interior cell whose face is face cell (u, v): what a user looks for in a viewer.
   Index3 cell(int u, int v) const {
     Index3 c = node(u, v);
-    if (fixed > 0)
-      c[dir] = fixed - 1;
+    if (fixed > 0) c[dir] = fixed - 1;
     return c;
   }
 };
@@ -170,8 +172,7 @@ FaceView face_view(const Grid& g, int block, Side s) {
 std::vector<FaceView> all_faces(const Grid& g) {
   std::vector<FaceView> faces;
   for (int b = 0; b < int(g.blocks.size()); ++b)
-    for (int s = 0; s < 6; ++s)
-      faces.push_back(face_view(g, b, static_cast<Side>(s)));
+    for (int s = 0; s < 6; ++s) faces.push_back(face_view(g, b, static_cast<Side>(s)));
   return faces;
 }
 
@@ -179,11 +180,11 @@ int face_id(int block, Side s) {
   return 6 * block + static_cast<int>(s);
 }
 
-template <class F> void for_each_face_cell(const FaceView& f, const FaceRange& r, F&& fn) {
+template <class F>
+void for_each_face_cell(const FaceView& f, const FaceRange& r, F&& fn) {
   const Index3 lo = lower(r), hi = upper(r);
   for (int v = lo[f.t2]; v < hi[f.t2]; ++v)
-    for (int u = lo[f.t1]; u < hi[f.t1]; ++u)
-      fn(u, v);
+    for (int u = lo[f.t1]; u < hi[f.t1]; ++u) fn(u, v);
 }
 
 // ---- find_connections ------------------------------------------------------------------------
@@ -195,7 +196,7 @@ struct NodeRef {
 // Face nodes sorted by coordinate bucket. Buckets are at least 2·tol wide, so every node within
 // tol of a point lies in one of at most 2 buckets per axis: a query is a few binary searches.
 class NodeIndex {
-public:
+ public:
   NodeIndex(real tol, real extent) : h_(std::max(2 * tol, 1e-14 * extent)), tol_(tol) {}
   void add(Vec3 p, NodeRef r) { entries_.push_back({key(p), r}); }
   void finish() {
@@ -203,15 +204,15 @@ public:
               [](const Entry& a, const Entry& b) { return a.key < b.key; });
   }
   // Calls fn(ref) for every node whose bucket could hold a point within tol of p.
-  template <class F> void near(Vec3 p, F&& fn) const {
+  template <class F>
+  void near(Vec3 p, F&& fn) const {
     const Key lo = key(p - Vec3{tol_, tol_, tol_}), hi = key(p + Vec3{tol_, tol_, tol_});
     for (auto x = lo[0]; x <= hi[0]; ++x)
       for (auto y = lo[1]; y <= hi[1]; ++y)
-        for (auto z = lo[2]; z <= hi[2]; ++z)
-          visit({x, y, z}, fn);
+        for (auto z = lo[2]; z <= hi[2]; ++z) visit({x, y, z}, fn);
   }
 
-private:
+ private:
   using Key = std::array<std::int64_t, 3>;
   struct Entry {
     Key key;
@@ -221,11 +222,11 @@ private:
     return {std::int64_t(std::floor(p.x / h_)), std::int64_t(std::floor(p.y / h_)),
             std::int64_t(std::floor(p.z / h_))};
   }
-  template <class F> void visit(const Key& k, F& fn) const {
+  template <class F>
+  void visit(const Key& k, F& fn) const {
     auto it = std::lower_bound(entries_.begin(), entries_.end(), k,
                                [](const Entry& e, const Key& key) { return e.key < key; });
-    for (; it != entries_.end() && it->key == k; ++it)
-      fn(it->ref);
+    for (; it != entries_.end() && it->key == k; ++it) fn(it->ref);
   }
   real h_, tol_;
   std::vector<Entry> entries_;
@@ -247,8 +248,7 @@ std::vector<std::vector<char>> claimed_cells(const Grid& g, const std::vector<Fa
     for_each_face_cell(f, r,
                        [&](int u, int v) { claimed[face_id(block, s)][f.cell_id(u, v)] = 1; });
   };
-  for (const auto& p : g.patches)
-    claim(p.block, p.range, fmt::format("patch '{}'", p.name));
+  for (const auto& p : g.patches) claim(p.block, p.range, fmt::format("patch '{}'", p.name));
   for (const auto& c : g.connections)
     claim(c.block_a, c.range_a, fmt::format("connection '{}'", c.name));
   return claimed;
@@ -257,8 +257,7 @@ std::vector<std::vector<char>> claimed_cells(const Grid& g, const std::vector<Fa
 real coordinate_extent(const Grid& g) {
   real e = 0;
   for (const auto& b : g.blocks)
-    for (const auto& p : b.nodes)
-      e = std::max({e, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    for (const auto& p : b.nodes) e = std::max({e, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
   return e;
 }
 
@@ -322,13 +321,10 @@ struct Matcher {
     const FaceView& B = faces[q.face];
     for (const auto& r : kRotations) {
       const int u3 = q.u + r[0] + r[2], v3 = q.v + r[1] + r[3];
-      if (u3 < 0 || v3 < 0 || u3 > B.nu || v3 > B.nv)
-        continue;
+      if (u3 < 0 || v3 < 0 || u3 > B.nu || v3 > B.nv) continue;
       const int cu = std::min(q.u, u3), cv = std::min(q.v, v3);
-      if (q.face == fa && cu == u && cv == v)
-        continue; // the cell itself
-      if (claimed[q.face][B.cell_id(cu, cv)])
-        continue;
+      if (q.face == fa && cu == u && cv == v) continue;  // the cell itself
+      if (claimed[q.face][B.cell_id(cu, cv)]) continue;
       if (!close(at(fa, u + 1, v), at(q.face, q.u + r[0], q.v + r[1])) ||
           !close(at(fa, u, v + 1), at(q.face, q.u + r[2], q.v + r[3])) ||
           !close(at(fa, u + 1, v + 1), at(q.face, u3, v3)))
@@ -349,13 +345,11 @@ struct Matcher {
 
   std::optional<CellMatch> match(int fa, int u, int v) const {
     // A collapsed face cell (a singular line) would match itself in several orientations.
-    if (degenerate(fa, u, v))
-      return std::nullopt;
+    if (degenerate(fa, u, v)) return std::nullopt;
     const Vec3 p = at(fa, u, v);
     std::optional<CellMatch> found;
     index.near(p, [&](const NodeRef& q) {
-      if (!found && close(p, at(q.face, q.u, q.v)))
-        found = try_node(fa, u, v, q);
+      if (!found && close(p, at(q.face, q.u, q.v))) found = try_node(fa, u, v, q);
     });
     return found;
   }
@@ -369,11 +363,9 @@ std::vector<CellMatch> match_free_cells(const Matcher& m) {
     const FaceView& f = m.faces[fa];
     for (int v = 0; v < f.nv; ++v)
       for (int u = 0; u < f.nu; ++u) {
-        if (m.claimed[fa][f.cell_id(u, v)])
-          continue;
+        if (m.claimed[fa][f.cell_id(u, v)]) continue;
         const auto c = m.match(fa, u, v);
-        if (!c)
-          continue;
+        if (!c) continue;
         const FaceView& B = m.faces[c->fb];
         const int bu = std::min(c->map_u(u, v), c->map_u(u + 1, v + 1));
         const int bv = std::min(c->map_v(u, v), c->map_v(u + 1, v + 1));
@@ -385,7 +377,7 @@ std::vector<CellMatch> match_free_cells(const Matcher& m) {
 }
 
 struct Rect {
-  int u0, v0, u1, v1; // node range
+  int u0, v0, u1, v1;  // node range
 };
 
 // Greedy cover of a set of face cells (sorted by v, then u) by maximal row-first rectangles.
@@ -397,29 +389,23 @@ std::vector<Rect> rectangles(const std::vector<CellMatch>& cells, std::size_t fi
     vmin = std::min(vmin, cells[n].v), vmax = std::max(vmax, cells[n].v);
   }
   const int w = umax - umin + 1;
-  std::vector<char> state(std::size_t(w) * (vmax - vmin + 1), 0); // 0 out, 1 free, 2 used
+  std::vector<char> state(std::size_t(w) * (vmax - vmin + 1), 0);  // 0 out, 1 free, 2 used
   auto at = [&](int u, int v) -> char& { return state[(u - umin) + std::size_t(w) * (v - vmin)]; };
-  for (std::size_t n = first; n < last; ++n)
-    at(cells[n].u, cells[n].v) = 1;
+  for (std::size_t n = first; n < last; ++n) at(cells[n].u, cells[n].v) = 1;
   std::vector<Rect> rects;
   for (std::size_t n = first; n < last; ++n) {
     const int u0 = cells[n].u, v0 = cells[n].v;
-    if (at(u0, v0) != 1)
-      continue;
+    if (at(u0, v0) != 1) continue;
     int u1 = u0, v1 = v0;
-    while (u1 < umax && at(u1 + 1, v0) == 1)
-      ++u1;
+    while (u1 < umax && at(u1 + 1, v0) == 1) ++u1;
     auto row_free = [&](int v) {
       for (int u = u0; u <= u1; ++u)
-        if (at(u, v) != 1)
-          return false;
+        if (at(u, v) != 1) return false;
       return true;
     };
-    while (v1 < vmax && row_free(v1 + 1))
-      ++v1;
+    while (v1 < vmax && row_free(v1 + 1)) ++v1;
     for (int v = v0; v <= v1; ++v)
-      for (int u = u0; u <= u1; ++u)
-        at(u, v) = 2;
+      for (int u = u0; u <= u1; ++u) at(u, v) = 2;
     rects.push_back({u0, v0, u1 + 1, v1 + 1});
   }
   return rects;
@@ -443,13 +429,12 @@ Connection make_connection(const std::vector<FaceView>& faces, const CellMatch& 
 
 void name_connection(Grid& g, Connection& c) {
   int n = 1;
-  for (const auto& other : g.connections)
-    n += other.block_a == c.block_a;
+  for (const auto& other : g.connections) n += other.block_a == c.block_a;
   c.name = fmt::format("{}_{}_{}", g.blocks[c.block_a].name,
                        side_name(c.range_a.side(g.blocks[c.block_a])), n);
 }
 
-} // namespace
+}  // namespace
 
 Index3 map_node(const Connection& c, Index3 a) {
   SG_ASSERT(valid_transform(c.transform));
@@ -493,8 +478,7 @@ void find_connections(Grid& g, real tol) {
            std::tuple_cat(b.group(), std::tie(b.v, b.u));
   });
   for (std::size_t first = 0, last = 0; first < matches.size(); first = last) {
-    while (last < matches.size() && matches[last].group() == matches[first].group())
-      ++last;
+    while (last < matches.size() && matches[last].group() == matches[first].group()) ++last;
     for (const Rect& r : rectangles(matches, first, last)) {
       Connection c = make_connection(faces, matches[first], r);
       Connection back = reverse_connection(c);
@@ -566,19 +550,20 @@ struct Validator {
     const int t = c.transform[side_dir(sa)];
     const int expected = normal_sign(sa, sb) * (1 + side_dir(sb));
     if (t != expected)
-      input_error("{}: {}: transform {} maps the face normal to {}, expected {} (out of one block "
-                  "is into the other)",
-                  source, label(c), str(c.transform), t, expected);
+      input_error(
+          "{}: {}: transform {} maps the face normal to {}, expected {} (out of one block "
+          "is into the other)",
+          source, label(c), str(c.transform), t, expected);
     const Index3 end = map_node(c, c.range_a.end);
     if (!(end == c.range_b.end))
-      input_error("{}: {}: donor range {} does not match range {} under transform {}, expected "
-                  "donor end {}",
-                  source, label(c), str(c.range_b), str(c.range_a), str(c.transform), str(end));
+      input_error(
+          "{}: {}: donor range {} does not match range {} under transform {}, expected "
+          "donor end {}",
+          source, label(c), str(c.range_b), str(c.range_a), str(c.transform), str(end));
   }
 
   bool is_reverse(const Connection& c, const Connection& r) const {
-    if (r.block_a != c.block_b || r.block_b != c.block_a)
-      return false;
+    if (r.block_a != c.block_b || r.block_b != c.block_a) return false;
     if (!(lower(r.range_a) == lower(c.range_b)) || !(upper(r.range_a) == upper(c.range_b)))
       return false;
     const Connection expected = reverse_connection(c);
@@ -592,10 +577,11 @@ struct Validator {
                                      [&](const Connection& r) { return is_reverse(c, r); });
       if (!found) {
         const Connection r = reverse_connection(c);
-        input_error("{}: {}: no reverse connection, expected one from block '{}' nodes {} to "
-                    "block '{}' nodes {} with transform {}",
-                    source, label(c), block(r.block_a).name, str(r.range_a), block(r.block_b).name,
-                    str(r.range_b), str(r.transform));
+        input_error(
+            "{}: {}: no reverse connection, expected one from block '{}' nodes {} to "
+            "block '{}' nodes {} with transform {}",
+            source, label(c), block(r.block_a).name, str(r.range_a), block(r.block_b).name,
+            str(r.range_b), str(r.transform));
       }
     }
   }
@@ -607,11 +593,9 @@ struct Validator {
       for (int step : {-1, 1}) {
         Index3 q = p;
         q[d] += step;
-        if (q[d] < 0 || q[d] > b.cells[d])
-          continue;
+        if (q[d] < 0 || q[d] > b.cells[d]) continue;
         const real e = norm(node_at(b, q) - node_at(b, p));
-        if (e > 0)
-          h = std::min(h, e);
+        if (e > 0) h = std::min(h, e);
       }
     return h == std::numeric_limits<real>::max() ? 0 : h;
   }
@@ -628,10 +612,10 @@ struct Validator {
           const real h = local_size(a, pa);
           const real allowed = kCoincidenceTolerance * h + 1e-14 * norm(xa);
           if (dist > allowed)
-            input_error("{}: {}: node {} of block '{}' and node {} of block '{}' are {:.3g} "
-                        "apart, expected coincident (within {:g} of the local cell size {:.3g})",
-                        source, label(c), str(pa), a.name, str(pb), b.name, dist,
-                        kCoincidenceTolerance, h);
+            input_error(
+                "{}: {}: node {} of block '{}' and node {} of block '{}' are {:.3g} "
+                "apart, expected coincident (within {:g} of the local cell size {:.3g})",
+                source, label(c), str(pa), a.name, str(pb), b.name, dist, kCoincidenceTolerance, h);
         }
   }
 
@@ -652,15 +636,15 @@ struct Validator {
       for_each_face_cell(f, r, [&](int u, int v) {
         int& o = owner[fi][f.cell_id(u, v)];
         if (o >= 0)
-          input_error("{}: block '{}' face {}: the face of cell {} is covered by {} and by {}, "
-                      "expected exactly one patch or connection",
-                      source, block(b).name, side_name(f.side), str(f.cell(u, v)), owner_label(o),
-                      owner_label(who));
+          input_error(
+              "{}: block '{}' face {}: the face of cell {} is covered by {} and by {}, "
+              "expected exactly one patch or connection",
+              source, block(b).name, side_name(f.side), str(f.cell(u, v)), owner_label(o),
+              owner_label(who));
         o = who;
       });
     };
-    for (int p = 0; p < npatch; ++p)
-      claim(g.patches[p].block, g.patches[p].range, p);
+    for (int p = 0; p < npatch; ++p) claim(g.patches[p].block, g.patches[p].range, p);
     for (int c = 0; c < int(g.connections.size()); ++c)
       claim(g.connections[c].block_a, g.connections[c].range_a, npatch + c);
     for (std::size_t fi = 0; fi < faces.size(); ++fi) {
@@ -668,26 +652,25 @@ struct Validator {
       for (int v = 0; v < f.nv; ++v)
         for (int u = 0; u < f.nu; ++u)
           if (owner[fi][f.cell_id(u, v)] < 0)
-            input_error("{}: block '{}' face {}: the face of cell {} is not covered, expected a "
-                        "boundary patch or connection",
-                        source, block(f.block).name, side_name(f.side), str(f.cell(u, v)));
+            input_error(
+                "{}: block '{}' face {}: the face of cell {} is not covered, expected a "
+                "boundary patch or connection",
+                source, block(f.block).name, side_name(f.side), str(f.cell(u, v)));
     }
   }
 };
 
-} // namespace
+}  // namespace
 
 void validate_topology(const Grid& g, const std::string& source) {
   const Validator v{g, source};
   v.check_blocks();
   v.check_patches();
-  for (const auto& c : g.connections)
-    v.check_connection(c);
+  for (const auto& c : g.connections) v.check_connection(c);
   // Reverses before coincidence and coverage: a missing reverse otherwise shows up as a hole.
   v.check_reverses();
-  for (const auto& c : g.connections)
-    v.check_coincidence(c);
+  for (const auto& c : g.connections) v.check_coincidence(c);
   v.check_coverage();
 }
 
-} // namespace sg
+}  // namespace sg

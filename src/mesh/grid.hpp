@@ -14,12 +14,13 @@ const char* bc_name(BcType t);
 
 struct Block {
   std::string name;
-  Index3 cells;                // number of cells per direction (nodes = cells + 1)
-  std::vector<Vec3> nodes;     // (ni+1)(nj+1)(nk+1), i fastest
+  Index3 cells;             // number of cells per direction (nodes = cells + 1)
+  std::vector<Vec3> nodes;  // (ni+1)(nj+1)(nk+1), i fastest
 
   Index3 node_dims() const { return {cells.i + 1, cells.j + 1, cells.k + 1}; }
   std::size_t node_index(int i, int j, int k) const {
-    return std::size_t(i) + std::size_t(cells.i + 1) * (std::size_t(j) + std::size_t(cells.j + 1) * k);
+    return std::size_t(i) +
+           std::size_t(cells.i + 1) * (std::size_t(j) + std::size_t(cells.j + 1) * k);
   }
   Vec3& node(int i, int j, int k) { return nodes[node_index(i, j, k)]; }
   const Vec3& node(int i, int j, int k) const { return nodes[node_index(i, j, k)]; }

@@ -15,9 +15,9 @@ namespace sg {
 inline constexpr int NG = 2;  // ghost layers: the JST fourth difference reaches two cells out
 
 struct Layout {
-  Index3 n;             // interior cells
+  Index3 n;              // interior cells
   Index3 g{NG, NG, NG};  // ghost layers per direction (0 in inactive directions)
-  long sj = 0, sk = 0;  // strides of j and k (stride of i is 1)
+  long sj = 0, sk = 0;   // strides of j and k (stride of i is 1)
   long size = 0;
 
   Layout() = default;

@@ -23,7 +23,9 @@ Vec3 face_area(const Block& b, int d, Index3 n0, Vec3* centre) {
 
 }  // namespace
 
-Vec3 face_area(const Block& b, int d, Index3 n0) { return face_area(b, d, n0, nullptr); }
+Vec3 face_area(const Block& b, int d, Index3 n0) {
+  return face_area(b, d, n0, nullptr);
+}
 
 real hex_volume(const Vec3 x[8]) {
   // V = ⅓ Σ_f (x̄_f − x_c)·S_f over the six bilinear faces, outward.
@@ -109,10 +111,11 @@ BlockGeometry compute_geometry(const Block& b, const std::string& source,
   for (long c = 0; c < nc; ++c) {
     const int i = int(c % n.i), j = int((c / n.i) % n.j), k = int(c / (long(n.i) * n.j));
     if (!(g.vol[L.idx(i, j, k)] > 0.0)) {
-      input_error("{}: block '{}': cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) has volume {:.3e}; "
-                  "expected a positive volume (right-handed i, j, k and no folded cells)",
-                  source, b.name, i, j, k, g.centre[c].x, g.centre[c].y, g.centre[c].z,
-                  g.vol[L.idx(i, j, k)]);
+      input_error(
+          "{}: block '{}': cell ({}, {}, {}) at ({:.6g}, {:.6g}, {:.6g}) has volume {:.3e}; "
+          "expected a positive volume (right-handed i, j, k and no folded cells)",
+          source, b.name, i, j, k, g.centre[c].x, g.centre[c].y, g.centre[c].z,
+          g.vol[L.idx(i, j, k)]);
     }
   }
   return g;

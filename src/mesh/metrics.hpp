@@ -15,11 +15,11 @@ namespace sg {
 struct BlockGeometry {
   Layout lay;
   std::array<std::array<std::vector<real>, 3>, 3> S;  // S[d][component], active d only
-  std::vector<real> vol;                               // cell volumes (layout; 0 in ghosts)
-  std::vector<Vec3> centre;                            // cell centres (interior cells)
-  std::array<bool, 3> active{true, true, true};        // false: one cell between two symmetry planes
-  std::array<std::vector<real>, 3> omega;              // moving grid: face volume rates ω = dV/dt
-                                                       // swept by each face (empty if static)
+  std::vector<real> vol;                              // cell volumes (layout; 0 in ghosts)
+  std::vector<Vec3> centre;                           // cell centres (interior cells)
+  std::array<bool, 3> active{true, true, true};       // false: one cell between two symmetry planes
+  std::array<std::vector<real>, 3> omega;             // moving grid: face volume rates ω = dV/dt
+                                                      // swept by each face (empty if static)
 
   Vec3 face(int d, long f) const { return {S[d][0][f], S[d][1][f], S[d][2][f]}; }
 };
@@ -29,7 +29,8 @@ struct BlockGeometry {
 BlockGeometry compute_geometry(const Block& b, const std::string& source,
                                std::array<bool, 3> active = {true, true, true});
 
-// Area vector of the face normal to d whose lowest node is n0, along +d: ½ (x_c − x_a) × (x_d − x_b).
+// Area vector of the face normal to d whose lowest node is n0, along +d: ½ (x_c − x_a) × (x_d −
+// x_b).
 Vec3 face_area(const Block& b, int d, Index3 n0);
 
 // Volume of the hexahedron with nodes x[di + 2 dj + 4 dk], by the same face formula as the cells.

@@ -6,9 +6,15 @@
 
 namespace sg {
 
-real PrescribedMotion::pitch(real t) const { return pitch_amp * std::sin(omega * t); }
-real PrescribedMotion::pitch_rate(real t) const { return pitch_amp * omega * std::cos(omega * t); }
-real PrescribedMotion::plunge(real t) const { return plunge_amp * std::sin(omega * t + plunge_phase); }
+real PrescribedMotion::pitch(real t) const {
+  return pitch_amp * std::sin(omega * t);
+}
+real PrescribedMotion::pitch_rate(real t) const {
+  return pitch_amp * omega * std::cos(omega * t);
+}
+real PrescribedMotion::plunge(real t) const {
+  return plunge_amp * std::sin(omega * t + plunge_phase);
+}
 real PrescribedMotion::plunge_rate(real t) const {
   return plunge_amp * omega * std::cos(omega * t + plunge_phase);
 }

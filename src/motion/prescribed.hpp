@@ -17,8 +17,8 @@ struct PrescribedMotion {
   real plunge_amp = 0;     // h₀ in chords
   real plunge_phase = 0;   // φ_h in radians
   std::string mode = "none";  // deformation shape φ: none | camber (y = (x − p_x)² − ...) | bending
-  real mode_amp = 0;       // a₀
-  real mode_phase = 0;     // φ_a in radians
+  real mode_amp = 0;          // a₀
+  real mode_phase = 0;        // φ_a in radians
 
   real pitch(real t) const;       // θ(t)
   real pitch_rate(real t) const;  // θ̇(t)

@@ -8,7 +8,9 @@ namespace sg {
 
 namespace {
 
-real blend(real s) { return 1 - s * s * (3 - 2 * s); }
+real blend(real s) {
+  return 1 - s * s * (3 - 2 * s);
+}
 
 bool on_wall(const Grid& g, int ib, int i, int k) {
   for (const auto& p : g.patches)
@@ -34,8 +36,10 @@ void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, B
       // Nearest wall foot along i (searching both ways), faded with the arc length along the cut.
       int best = -1;
       for (int dist = 1; dist < n.i && best < 0; ++dist) {
-        if (i - dist >= 0 && wall[i - dist]) best = i - dist;
-        else if (i + dist < n.i && wall[i + dist]) best = i + dist;
+        if (i - dist >= 0 && wall[i - dist])
+          best = i - dist;
+        else if (i + dist < n.i && wall[i + dist])
+          best = i + dist;
       }
       if (best < 0) continue;
       const int step = best < i ? 1 : -1, end = best < i ? n.i - 1 : 0;

@@ -17,8 +17,8 @@ namespace sg {
 Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t);
 
 struct WallArrays {
-  std::vector<std::vector<Vec3>> area;  // per patch (grid order): displaced S' per face, or empty
-  std::vector<std::vector<real>> vbn;   // q_b · n (n the inward unit normal of S')
+  std::vector<std::vector<Vec3>> area;    // per patch (grid order): displaced S' per face, or empty
+  std::vector<std::vector<real>> vbn;     // q_b · n (n the inward unit normal of S')
   std::vector<std::vector<Vec3>> centre;  // displaced face centres (loads and moments)
 };
 

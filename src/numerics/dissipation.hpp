@@ -1,7 +1,8 @@
 // Artificial dissipation of the Jameson family at one face between cells L and R, with LL and RR
 // the next cells outward (DESIGN.md §3).
 //   d = Λ (ε₂ ΔW − ε₄ Δ³W),  ΔW = W_R − W_L,  Δ³W = W_RR − 3W_R + 3W_L − W_LL,
-//   ε₂ = k₂ max(ν_L, ν_R),  ε₄ = max(0, k₄ − ε₂),  ν_i = |p_{i+1} − 2p_i + p_{i−1}| / (p_{i+1} + 2p_i + p_{i−1}).
+//   ε₂ = k₂ max(ν_L, ν_R),  ε₄ = max(0, k₄ − ε₂),  ν_i = |p_{i+1} − 2p_i + p_{i−1}| / (p_{i+1} +
+//   2p_i + p_{i−1}).
 // Scalar (JST): Λ is the face spectral radius with Martinelli's directional scaling.
 // Matrix (Swanson & Turkel 1992): Λ replaced by |A| of the face-averaged state, its eigenvalues
 // limited from below near stagnation and sonic points. On a moving face the contravariant velocity
@@ -17,11 +18,11 @@ namespace sg {
 struct DissipationParams {
   enum class Kind { Scalar, Matrix };
   Kind kind = Kind::Scalar;  // converges fastest with multigrid; matrix is sharper at shocks
-  real k2 = 0.5;         // shock-switch coefficient
-  real k4 = 1.0 / 32;    // background fourth-difference coefficient
-  real sigma = 2.0 / 3;  // directional scaling exponent: φ_d = 1 + Σ_e (λ_e/λ_d)^σ
-  real vl = 0.25;        // matrix: floor of |U| as a fraction of the spectral radius
-  real vn = 0.25;        // matrix: floor of |U ± c|S|| as a fraction of the spectral radius
+  real k2 = 0.5;             // shock-switch coefficient
+  real k4 = 1.0 / 32;        // background fourth-difference coefficient
+  real sigma = 2.0 / 3;      // directional scaling exponent: φ_d = 1 + Σ_e (λ_e/λ_d)^σ
+  real vl = 0.25;            // matrix: floor of |U| as a fraction of the spectral radius
+  real vn = 0.25;            // matrix: floor of |U ± c|S|| as a fraction of the spectral radius
   bool first_order = false;  // coarse multigrid levels: ε₂ = k2_coarse ΔW only
   real k2_coarse = 0.25;
 };
@@ -46,7 +47,8 @@ inline State matrix_abs(const State& avg, Vec3 S, const State& X, const Gas& g,
   const real lp = std::max(std::abs(U + c * area), prm.vn * rad);
   const real lm = std::max(std::abs(U - c * area), prm.vn * rad);
   const Vec3 xm = X.momentum();
-  const real dp = (g.gamma - 1) * (X.energy() - dot(pa.q, xm) + 0.5 * dot(pa.q, pa.q) * X.density());
+  const real dp =
+      (g.gamma - 1) * (X.energy() - dot(pa.q, xm) + 0.5 * dot(pa.q, pa.q) * X.density());
   const real rdv = dot(nh, xm) - vn * X.density();
   const real a1 = 0.5 * (lp + lm) - la, a2 = 0.5 * (lp - lm) / c;
   const real d1 = a1 * dp / (c * c) + a2 * rdv, d2 = a1 * rdv + a2 * dp;

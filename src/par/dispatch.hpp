@@ -65,6 +65,8 @@ T sum_lines(int n, F&& f) {
   return s;
 }
 
-inline int threads() { return omp_get_max_threads(); }
+inline int threads() {
+  return omp_get_max_threads();
+}
 
 }  // namespace sg::par

@@ -24,7 +24,7 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
       }
   }
   const real q = 0.5 * fp.inf.rho * dot(fp.inf.q, fp.inf.q);
-  const Vec3 e = (1 / norm(fp.inf.q)) * fp.inf.q;                    // drag direction
+  const Vec3 e = (1 / norm(fp.inf.q)) * fp.inf.q;                     // drag direction
   const Vec3 lift = (1 / std::hypot(e.x, e.y)) * Vec3{-e.y, e.x, 0};  // normal to it in x–y
   f.CD = dot(f.force, e) / (q * ref.area);
   f.CL = dot(f.force, lift) / (q * ref.area);
@@ -42,7 +42,8 @@ std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
     const int d = side_dir(v.side);
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
-        const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m)) : bf.normal[l + v.nl * m];
+        const Vec3 S =
+            bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m)) : bf.normal[l + v.nl * m];
         pts.push_back({bf.centre[l + v.nl * m], (1 / norm(S)) * S,
                        pressure_coefficient(b.p[v.interior(l, m, 1)], fp.inf), bf.name});
       }

@@ -9,8 +9,8 @@
 namespace sg {
 
 struct ReferenceValues {
-  real area = 1;                // reference area (2D slab: chord × span)
-  real length = 1;              // reference chord for moments
+  real area = 1;    // reference area (2D slab: chord × span)
+  real length = 1;  // reference chord for moments
   Vec3 moment_point{0.25, 0, 0};
 };
 

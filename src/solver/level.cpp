@@ -56,9 +56,10 @@ ConnectionCopy make_copy(const Connection& cn, const std::vector<FlowBlock>& blo
         }
         for (int d = 0; d < 3; ++d)
           if (cb[d] < 0 || cb[d] >= lb.n[d])
-            throw std::logic_error(fmt::format(
-                "connection '{}' maps ghost cell of block {} (depth {}, normal {}) outside block {}",
-                cn.name, cn.block_a, g, dn, cn.block_b));
+            throw std::logic_error(
+                fmt::format("connection '{}' maps ghost cell of block {} (depth {}, normal {}) "
+                            "outside block {}",
+                            cn.name, cn.block_a, g, dn, cn.block_b));
         cc.dst.push_back(ga);
         cc.src.push_back(lb.idx(cb));
       }

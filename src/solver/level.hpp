@@ -18,12 +18,12 @@ namespace sg {
 struct FaceView {
   int block = 0;
   Side side = Side::IMin;
-  int nl = 0, nm = 0;       // face cells along the two tangential directions
-  long base = 0;            // flat index of the interior cell at (0, 0), depth 1
+  int nl = 0, nm = 0;  // face cells along the two tangential directions
+  long base = 0;       // flat index of the interior cell at (0, 0), depth 1
   long step_l = 0, step_m = 0;
-  long inward = 0;          // flat stride pointing into the block
-  long face_off = 0;        // face flat index = interior cell flat index + face_off
-  real sign = 1;            // sign * S points into the block
+  long inward = 0;    // flat stride pointing into the block
+  long face_off = 0;  // face flat index = interior cell flat index + face_off
+  real sign = 1;      // sign * S points into the block
 
   long cell(int l, int m) const { return base + l * step_l + m * step_m; }
   long ghost(int l, int m, int g) const { return cell(l, m) - g * inward; }
@@ -71,7 +71,7 @@ struct Level {
   std::vector<FlowBlock> blocks;
   std::vector<BoundaryFaces> boundaries;
   std::vector<ConnectionCopy> connections;
-  std::vector<BoundaryPatch> patches;     // topology at this level's resolution
+  std::vector<BoundaryPatch> patches;  // topology at this level's resolution
   std::vector<Connection> topology;
   long cells = 0;
   // Dual time stepping: the unsteady residual is R + Q + c V W with c = 3/(2Δt) (BDF2) or 1/Δt

@@ -129,9 +129,10 @@ Multigrid::Multigrid(const Grid& grid, const std::string& source, const FlowPara
   std::string why;
   const int possible = max_multigrid_levels(grid, &why);
   if (mp.levels > possible)
-    input_error("multigrid.levels = {}: the grid of {} allows at most {} level{} ({}); expected "
-                "levels in [1, {}]",
-                mp.levels, source, possible, possible == 1 ? "" : "s", why, possible);
+    input_error(
+        "multigrid.levels = {}: the grid of {} allows at most {} level{} ({}); expected "
+        "levels in [1, {}]",
+        mp.levels, source, possible, possible == 1 ? "" : "s", why, possible);
   lv_.push_back(make_fine_level(grid, source, fp.inf, fp.gas));
   fp_.push_back(fp);
   std::vector<BoundaryPatch> patches = grid.patches;
@@ -214,8 +215,8 @@ void restrict_residual(const Level& f, Level& c) {
       for (int dk = 0; dk < r[2]; ++dk)
         for (int dj = 0; dj < r[1]; ++dj)
           for (int di = 0; di < r[0]; ++di)
-            s = s + full_residual(fb, F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk),
-                                  f.time_coef);
+            s = s +
+                full_residual(fb, F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk), f.time_coef);
       // P = Σ R*_fine − R*_coarse(W_start): the coarse problem is driven by the fine residual.
       // P itself is excluded from the coarse term, so it is cleared first.
       for (int q = 0; q < NVAR; ++q) cb.P.c[q][ci] = 0;
@@ -251,8 +252,7 @@ void Multigrid::prolongate_correction(int l) {
     if (!b.geo.active[side_dir(v.side)]) continue;
     for (int m = 0; m < v.nm; ++m)
       for (int l2 = 0; l2 < v.nl; ++l2)
-        for (int q = 0; q < NVAR; ++q)
-          b.R.c[q][v.ghost(l2, m, 1)] = b.R.c[q][v.interior(l2, m, 1)];
+        for (int q = 0; q < NVAR; ++q) b.R.c[q][v.ghost(l2, m, 1)] = b.R.c[q][v.interior(l2, m, 1)];
   }
   for (const auto& cc : c.connections)
     for (int q = 0; q < NVAR; ++q)

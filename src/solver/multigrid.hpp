@@ -52,8 +52,8 @@ class Multigrid {
                        const std::vector<std::vector<Vec3>>& centre);
 
   // Transfers, public for tests.
-  void restrict_solution(int l);        // W_{l+1} = Σ V W_l / V_{l+1}
-  void prolongate_correction(int l);    // W_l += I(W_{l+1} − Wstart_{l+1})
+  void restrict_solution(int l);      // W_{l+1} = Σ V W_l / V_{l+1}
+  void prolongate_correction(int l);  // W_l += I(W_{l+1} − Wstart_{l+1})
 
  private:
   real cycle_at(int l);  // returns level l's density residual at its start

@@ -121,8 +121,9 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
         if (b.geo.active[d]) {
           // |q·S − ω| + c|S| on the mean face of the cell, ω the face volume rate of a moving grid
           const Vec3 s = 0.5 * (b.geo.face(d, c) + b.geo.face(d, c + L.stride(d)));
-          const real w =
-              b.geo.omega[d].empty() ? 0.0 : 0.5 * (b.geo.omega[d][c] + b.geo.omega[d][c + L.stride(d)]);
+          const real w = b.geo.omega[d].empty()
+                             ? 0.0
+                             : 0.5 * (b.geo.omega[d][c] + b.geo.omega[d][c + L.stride(d)]);
           lam[d] = std::abs(dot(pr.q, s) - w) + sound_speed(pr.rho, pr.p, fp.gas) * norm(s);
         }
         b.lam[d][c] = lam[d];
@@ -181,8 +182,8 @@ void face_fluxes(FlowBlock& b, const FlowParams& fp, bool dissipation) {
     const State wl = b.W.at(l), wr = b.W.at(r);
     // G·S = F(W)·S − ω W on a face sweeping the volume rate ω (DESIGN.md §2).
     if (omega)
-      b.Fc.set(r, 0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)) -
-                      (0.5 * omega[r]) * (wl + wr));
+      b.Fc.set(r,
+               0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)) - (0.5 * omega[r]) * (wl + wr));
     else
       b.Fc.set(r, 0.5 * (flux(wl, p[l], area) + flux(wr, p[r], area)));
     if (!dissipation) return;
@@ -191,8 +192,8 @@ void face_fluxes(FlowBlock& b, const FlowParams& fp, bool dissipation) {
     const State x = jst_difference(b.W.at(l - s), wl, wr, b.W.at(r + s), nu_l, nu_r, fp.diss);
     if constexpr (Matrix) {
       const real phi = 0.5 * (b.scale[D][l] + b.scale[D][r]);
-      b.Fd.set(r, phi * matrix_abs(0.5 * (wl + wr), area, x, fp.gas, fp.diss,
-                                       omega ? omega[r] : 0.0));
+      b.Fd.set(r,
+               phi * matrix_abs(0.5 * (wl + wr), area, x, fp.gas, fp.diss, omega ? omega[r] : 0.0));
     } else {
       const real lam = 0.5 * (b.lam[D][l] * b.scale[D][l] + b.lam[D][r] * b.scale[D][r]);
       b.Fd.set(r, lam * x);
@@ -230,9 +231,18 @@ void sweep(FlowBlock& b, const FlowParams& fp, bool dissipation, bool first) {
 void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
   for (auto& b : lv.blocks) {
     bool first = true;
-    if (b.geo.active[0]) { sweep<0>(b, fp, dissipation, first); first = false; }
-    if (b.geo.active[1]) { sweep<1>(b, fp, dissipation, first); first = false; }
-    if (b.geo.active[2]) { sweep<2>(b, fp, dissipation, first); first = false; }
+    if (b.geo.active[0]) {
+      sweep<0>(b, fp, dissipation, first);
+      first = false;
+    }
+    if (b.geo.active[1]) {
+      sweep<1>(b, fp, dissipation, first);
+      first = false;
+    }
+    if (b.geo.active[2]) {
+      sweep<2>(b, fp, dissipation, first);
+      first = false;
+    }
     if (!dissipation) continue;
     const Layout& L = b.lay();
     par::for_each(L.interior(), [&](int i, int j, int k) {

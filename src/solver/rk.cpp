@@ -35,9 +35,9 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
   const Layout& L = b.lay();
   const int n = L.n[d];
   const long s = L.stride(d);
-  const int bd = d == 0 ? 1 : 0;              // batch direction
-  const int od = 3 - d - bd;                  // the remaining direction
-  const int chunk = d == 0 ? 16 : 64;         // lines per batch
+  const int bd = d == 0 ? 1 : 0;       // batch direction
+  const int od = 3 - d - bd;           // the remaining direction
+  const int chunk = d == 0 ? 16 : 64;  // lines per batch
   const int nchunks = (L.n[bd] + chunk - 1) / chunk;
   const long ws = L.stride(bd);
   par::for_lines(nchunks * L.n[od], [&](int bt) {
@@ -74,13 +74,14 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
       for (int i = 1; i < n; ++i) {
         real* r = R + i * s;
         const std::size_t a = std::size_t(i) * width;
-SG_SIMD
-        for (int w = 0; w < width; ++w) r[w * ws] = (r[w * ws] + eps[a + w] * r[w * ws - s]) * inv[a + w];
+        SG_SIMD
+        for (int w = 0; w < width; ++w)
+          r[w * ws] = (r[w * ws] + eps[a + w] * r[w * ws - s]) * inv[a + w];
       }
       for (int i = n - 2; i >= 0; --i) {
         real* r = R + i * s;
         const std::size_t a = std::size_t(i) * width;
-SG_SIMD
+        SG_SIMD
         for (int w = 0; w < width; ++w) r[w * ws] -= cp[a + w] * r[w * ws + s];
       }
     }

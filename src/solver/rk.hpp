@@ -7,9 +7,9 @@ namespace sg {
 
 struct RkParams {
   real cfl = 5.0;
-  bool smoothing = true;   // implicit residual smoothing
-  real cfl_star = 2.5;     // CFL of the unsmoothed scheme used to size the smoothing
-  real psi = 0.25;         // weight of the other directions in the smoothing coefficient
+  bool smoothing = true;  // implicit residual smoothing
+  real cfl_star = 2.5;    // CFL of the unsmoothed scheme used to size the smoothing
+  real psi = 0.25;        // weight of the other directions in the smoothing coefficient
 };
 
 // Hybrid scheme coefficients (Jameson): α_q and the dissipation blending β_q.

@@ -12,7 +12,13 @@ namespace sg {
 UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams& fp,
                                const ReferenceValues& ref, const PrescribedMotion& motion,
                                const UnsteadyParams& up, GridAtTime grid_at)
-    : mg_(mg), base_(base), current_(base), fp_(fp), ref_(ref), motion_(motion), up_(up),
+    : mg_(mg),
+      base_(base),
+      current_(base),
+      fp_(fp),
+      ref_(ref),
+      motion_(motion),
+      up_(up),
       grid_at_(std::move(grid_at)) {
   if (!grid_at_) grid_at_ = [this](real t) { return moved_grid(base_, motion_, t); };
   if (motion.omega <= 0) input_error("motion: the reduced frequency must be positive");
@@ -38,8 +44,8 @@ void UnsteadySolver::move_wall(real t, bool bdf2) {
   const Grid next = grid_at_(t);
   std::vector<BlockGeometry> geos;
   for (std::size_t ib = 0; ib < next.blocks.size(); ++ib) {
-    BlockGeometry g = compute_geometry(next.blocks[ib], "moved grid",
-                                       mg_.fine().blocks[ib].geo.active);
+    BlockGeometry g =
+        compute_geometry(next.blocks[ib], "moved grid", mg_.fine().blocks[ib].geo.active);
     auto dv = swept_volumes(current_.blocks[ib], next.blocks[ib], g);
     for (int d = 0; d < 3; ++d) {
       if (dv[d].empty()) continue;

@@ -78,9 +78,9 @@ class UnsteadySolver {
   PrescribedMotion motion_;
   UnsteadyParams up_;
   real dt_ = 0;
-  int n_ = 0;  // completed steps
-  std::vector<Field> Wn_, Wnm1_;             // fine-level states at t_n, t_{n−1}
-  std::vector<std::vector<real>> Vn_, Vnm1_;  // fine-level volumes at t_n, t_{n−1}
+  int n_ = 0;                                         // completed steps
+  std::vector<Field> Wn_, Wnm1_;                      // fine-level states at t_n, t_{n−1}
+  std::vector<std::vector<real>> Vn_, Vnm1_;          // fine-level volumes at t_n, t_{n−1}
   std::vector<std::array<std::vector<real>, 3>> dV_;  // face swept volumes of the last step
   GridAtTime grid_at_;
 };

@@ -24,8 +24,8 @@ Outcome run_case(const std::vector<std::string>& overrides) {
   Multigrid mg(g, src, fp, c.rk, {c.multigrid.levels, c.multigrid.cycle == "W" ? 2 : 1});
   mg.set_reference(make_reference(c));
   Outcome r;
-  r.result = run_steady(mg.fine(), fp, make_reference(c), c.steady, [&] { return mg.cycle(); },
-                        nullptr);
+  r.result = run_steady(
+      mg.fine(), fp, make_reference(c), c.steady, [&] { return mg.cycle(); }, nullptr);
   r.forces = r.result.history.back().forces;
   return r;
 }
@@ -34,8 +34,9 @@ Outcome run_case(const std::vector<std::string>& overrides) {
 
 TEST(Naca0012, NoLiftAtZeroIncidenceOnSymmetricGrid) {
   for (const char* mach : {"0.5", "0.8"}) {
-    const Outcome r = run_case({"grid.ni=96", "grid.nj=24", "multigrid.levels=3", "flow.alpha_deg=0",
-                            std::string("flow.mach=") + mach, "solver.max_cycles=150"});
+    const Outcome r =
+        run_case({"grid.ni=96", "grid.nj=24", "multigrid.levels=3", "flow.alpha_deg=0",
+                  std::string("flow.mach=") + mach, "solver.max_cycles=150"});
     EXPECT_LT(std::abs(r.forces.CL), 1e-10) << "M = " << mach;
     EXPECT_LT(std::abs(r.forces.CM), 1e-10) << "M = " << mach;
     EXPECT_GT(r.result.drop, 3.0);
@@ -44,11 +45,12 @@ TEST(Naca0012, NoLiftAtZeroIncidenceOnSymmetricGrid) {
 
 // Stored values from `build/stillgrid run cases/naca0012_steady --set grid.ni=96 --set grid.nj=24
 // --set multigrid.levels=3 --set solver.max_cycles=300 --set solver.residual_drop=8` (2026-12-13;
-// see docs/validation.md for the grid study). Tolerances: the loads of a run converged by > 6 orders change by < 1e-6 with the thread
-// count and compiler reassociation; a change of the discretisation moves them by far more.
+// see docs/validation.md for the grid study). Tolerances: the loads of a run converged by > 6
+// orders change by < 1e-6 with the thread count and compiler reassociation; a change of the
+// discretisation moves them by far more.
 TEST(Naca0012, SteadyTransonicRegression) {
-  const Outcome r = run_case({"grid.ni=96", "grid.nj=24", "multigrid.levels=3", "solver.max_cycles=300",
-                          "solver.residual_drop=8"});
+  const Outcome r = run_case({"grid.ni=96", "grid.nj=24", "multigrid.levels=3",
+                              "solver.max_cycles=300", "solver.residual_drop=8"});
   EXPECT_GT(r.result.drop, 6.0);
   const real CL = 0.342018930, CD = 0.023053079, CM = -0.033348925;
   EXPECT_NEAR(r.forces.CL, CL, 1e-6);

@@ -17,7 +17,8 @@ inline Block mapped_block(Index3 n, const std::function<Vec3(real, real, real)>&
   b.nodes.resize(std::size_t(n.i + 1) * (n.j + 1) * (n.k + 1));
   for (int k = 0; k <= n.k; ++k)
     for (int j = 0; j <= n.j; ++j)
-      for (int i = 0; i <= n.i; ++i) b.node(i, j, k) = map(real(i) / n.i, real(j) / n.j, real(k) / n.k);
+      for (int i = 0; i <= n.i; ++i)
+        b.node(i, j, k) = map(real(i) / n.i, real(j) / n.j, real(k) / n.k);
   return b;
 }
 
@@ -53,11 +54,14 @@ namespace sg::testing {
 // walls at j = 0 and j = nj, far field at the inlet and outlet.
 inline Grid bump_channel(int ni, int nj, real bump = 0.05) {
   Grid g;
-  g.blocks.push_back(mapped_block({ni, nj, 1}, [&](real s, real t, real u) {
-    const real x = -1.5 + 4 * s;
-    const real lo = (x > 0 && x < 1) ? bump * std::pow(std::sin(M_PI * x), 2) : 0;
-    return Vec3{x, lo + t * (2 - lo), 0.1 * u};
-  }, "channel"));
+  g.blocks.push_back(mapped_block(
+      {ni, nj, 1},
+      [&](real s, real t, real u) {
+        const real x = -1.5 + 4 * s;
+        const real lo = (x > 0 && x < 1) ? bump * std::pow(std::sin(M_PI * x), 2) : 0;
+        return Vec3{x, lo + t * (2 - lo), 0.1 * u};
+      },
+      "channel"));
   const Block& b = g.blocks[0];
   g.patches.push_back({0, whole_face(b, Side::JMin), BcType::Wall, "bump"});
   g.patches.push_back({0, whole_face(b, Side::JMax), BcType::Wall, "top"});

@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 
 // The message of the InputError that f throws (printed, so that the test log shows every message
 // checked here), or a marker that none was thrown.
-template <class F> std::string error_of(F&& f) {
+template <class F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -49,8 +50,7 @@ Block box(const std::string& name, Index3 n, real x0 = 0) {
   b.nodes.resize(std::size_t(n.i + 1) * (n.j + 1) * (n.k + 1));
   for (int k = 0; k <= n.k; ++k)
     for (int j = 0; j <= n.j; ++j)
-      for (int i = 0; i <= n.i; ++i)
-        b.node(i, j, k) = {x0 + i, real(j), real(k)};
+      for (int i = 0; i <= n.i; ++i) b.node(i, j, k) = {x0 + i, real(j), real(k)};
   return b;
 }
 
@@ -64,17 +64,15 @@ Grid two_boxes(real gap = 0) {
 
 void put_i32(std::string& s, std::int32_t v) {
   const auto u = std::bit_cast<std::uint32_t>(v);
-  for (int k = 0; k < 4; ++k)
-    s.push_back(char(u >> (8 * k)));
+  for (int k = 0; k < 4; ++k) s.push_back(char(u >> (8 * k)));
 }
 void put_f64(std::string& s, double v) {
   const auto u = std::bit_cast<std::uint64_t>(v);
-  for (int k = 0; k < 8; ++k)
-    s.push_back(char(u >> (8 * k)));
+  for (int k = 0; k < 8; ++k) s.push_back(char(u >> (8 * k)));
 }
 
 class BadGrids : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            fmt::format("sg_bad_grids_{}_{}",
@@ -113,8 +111,7 @@ TEST_F(BadGrids, ValidPlot3dCaseBuilds) {
   write("case.toml", "[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n" + outer_bcs());
   const Grid g = make_case_grid(load_case(dir_.string()));
   EXPECT_EQ(g.connections.size(), 2u);
-  for (const auto& b : g.blocks)
-    EXPECT_NO_THROW(compute_geometry(b, path("g.x")));
+  for (const auto& b : g.blocks) EXPECT_NO_THROW(compute_geometry(b, path("g.x")));
 }
 
 TEST_F(BadGrids, TruncatedPlot3d) {
@@ -134,8 +131,7 @@ TEST_F(BadGrids, TruncatedPlot3d) {
 TEST_F(BadGrids, Plot3dSizesThatDoNotMatchTheData) {
   // The header says 3 x 2 x 2 nodes, the data hold 2 x 2 x 2 nodes' worth.
   std::string numbers;
-  for (int n = 0; n < 24; ++n)
-    numbers += "0 ";
+  for (int n = 0; n < 24; ++n) numbers += "0 ";
   write("g.xyz", "1\n3 2 2\n" + numbers + "\n");
   std::string msg = error_of([&] { read_plot3d(path("g.xyz")); });
   EXPECT_EQ(msg, path("g.xyz") + ": block 1: expected 3*12 coordinates, file ends after 24");
@@ -156,8 +152,7 @@ TEST_F(BadGrids, Plot3dSizesThatDoNotMatchTheData) {
                      ": block 1: dimensions 17179869184 x 2 x 2 are too large (corrupt header?)");
   std::string raw;
   put_i32(raw, 1);
-  for (int d : {1 << 20, 1 << 20, 1 << 20})
-    put_i32(raw, d);
+  for (int d : {1 << 20, 1 << 20, 1 << 20}) put_i32(raw, d);
   write("huge.x", raw);
   EXPECT_TRUE(contains(error_of([&] { read_plot3d(path("huge.x")); }),
                        "dimensions 1048576 x 1048576 x 1048576 are too large"));
@@ -170,8 +165,7 @@ TEST_F(BadGrids, NonFiniteCoordinates) {
   std::string raw;
   put_i32(raw, 2);
   for (const auto& b : g.blocks)
-    for (int d = 0; d < 3; ++d)
-      put_i32(raw, b.cells[d] + 1);
+    for (int d = 0; d < 3; ++d) put_i32(raw, b.cells[d] + 1);
   for (int b = 0; b < 2; ++b)
     for (int d = 0; d < 3; ++d)
       for (std::size_t p = 0; p < g.blocks[b].nodes.size(); ++p)
@@ -185,19 +179,20 @@ TEST_F(BadGrids, NonFiniteCoordinates) {
   Grid bad = two_boxes();
   bad.blocks[0].node(2, 0, 1).z = std::numeric_limits<double>::infinity();
   msg = error_of([&] { find_connections(bad); });
-  EXPECT_EQ(msg, "find_connections: block 'block1': node (2,0,1) has z = inf, expected a finite "
-                 "coordinate");
+  EXPECT_EQ(msg,
+            "find_connections: block 'block1': node (2,0,1) has z = inf, expected a finite "
+            "coordinate");
   msg = error_of([&] { validate_topology(bad, "grid.cgns"); });
-  EXPECT_EQ(msg, "grid.cgns: block 'block1': node (2,0,1) has z = inf, expected a finite "
-                 "coordinate");
+  EXPECT_EQ(msg,
+            "grid.cgns: block 'block1': node (2,0,1) has z = inf, expected a finite "
+            "coordinate");
 }
 
 TEST_F(BadGrids, FoldedCellNamesBlockAndCell) {
   Grid g = two_boxes();
   // The far nodes of block1 pulled back behind the middle ones: cell (1, 0, 0) turns inside out.
   for (int k = 0; k <= 1; ++k)
-    for (int j = 0; j <= 1; ++j)
-      g.blocks[0].node(2, j, k).x = 0.5;
+    for (int j = 0; j <= 1; ++j) g.blocks[0].node(2, j, k).x = 0.5;
   write_plot3d(path("folded.x"), g);
   const Grid r = read_plot3d(path("folded.x"));
   const std::string msg = error_of([&] { compute_geometry(r.blocks[0], path("folded.x")); });
@@ -211,8 +206,7 @@ TEST_F(BadGrids, FoldedCellNamesBlockAndCell) {
 TEST_F(BadGrids, LeftHandedBlock) {
   Grid g;
   g.blocks.push_back(box("block1", {1, 1, 1}));
-  for (auto& p : g.blocks[0].nodes)
-    p.x = -p.x;
+  for (auto& p : g.blocks[0].nodes) p.x = -p.x;
   const std::string msg = error_of([&] { compute_geometry(g.blocks[0], "mirror.x"); });
   EXPECT_TRUE(contains(msg, "mirror.x: block 'block1': cell (0, 0, 0)")) << msg;
   EXPECT_TRUE(contains(msg, "right-handed i, j, k")) << msg;
@@ -222,8 +216,9 @@ TEST_F(BadGrids, Plot3dFacesThatDoNotMeet) {
   // block2 starts 0.01 past the end of block1: no connection is found, the faces stay open.
   write_plot3d(path("gap.x"), two_boxes(0.01));
   const std::string msg = case_error("gap.x", outer_bcs());
-  EXPECT_EQ(msg, path("gap.x") + ": block 'block1' face imax: the face of cell (1,0,0) is not "
-                                 "covered, expected a boundary patch or connection");
+  EXPECT_EQ(msg, path("gap.x") +
+                     ": block 'block1' face imax: the face of cell (1,0,0) is not "
+                     "covered, expected a boundary patch or connection");
 }
 
 TEST_F(BadGrids, BcWhereTheBlocksMeet) {
@@ -239,7 +234,7 @@ TEST_F(BadGrids, BcWhereTheBlocksMeet) {
 // Connections read from a CGNS file, checked by validate_topology.
 TEST_F(BadGrids, CgnsConnectionsThatDoNotMatch) {
   Grid g = two_boxes();
-  g.blocks[1] = box("block2", {2, 1, 1}, 2.5); // 0.5 away from block1's imax face
+  g.blocks[1] = box("block2", {2, 1, 1}, 2.5);  // 0.5 away from block1's imax face
   for (int b = 0; b < 2; ++b)
     for (int s = 0; s < 6; ++s)
       if (!(b == 0 && s == 1) && !(b == 1 && s == 0))
@@ -259,15 +254,16 @@ TEST_F(BadGrids, CgnsConnectionsThatDoNotMatch) {
 
   // A donor range that the transform does not reach.
   const std::vector<BoundaryPatch> patches = std::move(g.patches);
-  g.patches.clear();                         // connections are checked before coverage
-  g.blocks[1] = box("block2", {2, 2, 1}, 2); // block2's imin face is twice as wide
+  g.patches.clear();                          // connections are checked before coverage
+  g.blocks[1] = box("block2", {2, 2, 1}, 2);  // block2's imin face is twice as wide
   Connection bad = c;
   bad.range_b = whole_face(g.blocks[1], Side::IMin);
   g.connections = {bad};
   msg = error_of([&] { validate_topology(g, "g.cgns"); });
-  EXPECT_EQ(msg, "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' imin): donor "
-                 "range (0,0,0)-(0,2,1) does not match range (2,0,0)-(2,1,1) under transform "
-                 "[1,2,3], expected donor end (0,1,1)");
+  EXPECT_EQ(msg,
+            "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' imin): donor "
+            "range (0,0,0)-(0,2,1) does not match range (2,0,0)-(2,1,1) under transform "
+            "[1,2,3], expected donor end (0,1,1)");
   g.blocks[1] = box("block2", {2, 1, 1}, 2);
   g.patches = patches;
   // A transform that maps the face normal the wrong way.
@@ -275,14 +271,16 @@ TEST_F(BadGrids, CgnsConnectionsThatDoNotMatch) {
   bad.transform = {-1, 2, 3};
   g.connections = {bad, reverse_connection(bad)};
   msg = error_of([&] { validate_topology(g, "g.cgns"); });
-  EXPECT_TRUE(contains(msg, "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' "
-                            "imin): transform [-1,2,3] maps the face normal to -1, expected 1"))
+  EXPECT_TRUE(contains(msg,
+                       "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' "
+                       "imin): transform [-1,2,3] maps the face normal to -1, expected 1"))
       << msg;
   // One side only.
   g.connections = {c};
   msg = error_of([&] { validate_topology(g, "g.cgns"); });
-  EXPECT_TRUE(contains(msg, "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' "
-                            "imin): no reverse connection, expected one from block 'block2'"))
+  EXPECT_TRUE(contains(msg,
+                       "g.cgns: connection 'cut' (block 'block1' imax -> block 'block2' "
+                       "imin): no reverse connection, expected one from block 'block2'"))
       << msg;
 }
 
@@ -299,8 +297,7 @@ TEST_F(BadGrids, CgnsRangesOutsideTheZone) {
     static const char* names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
     for (int d = 0; d < 3; ++d) {
       std::vector<double> c;
-      for (const auto& p : b.nodes)
-        c.push_back(p[d]);
+      for (const auto& p : b.nodes) c.push_back(p[d]);
       ASSERT_EQ(cg_coord_write(fn, base, zone, CGNS_ENUMV(RealDouble), names[d], c.data(), &id),
                 CG_OK);
     }
@@ -318,16 +315,18 @@ TEST_F(BadGrids, CgnsRangesOutsideTheZone) {
   const cgsize_t bad_bc[6] = {int_min, 1, 1, 1, 2, 2};
   write_box("bc.cgns", bad_bc, nullptr);
   std::string msg = error_of([&] { read_cgns(path("bc.cgns")); });
-  EXPECT_EQ(msg, path("bc.cgns") + ": zone 'box': BC 'wall' range (-2147483648,1,1)-(1,2,2) lies "
-                                   "outside the zone (nodes 1..2 x 1..2 x 1..2)");
+  EXPECT_EQ(msg, path("bc.cgns") +
+                     ": zone 'box': BC 'wall' range (-2147483648,1,1)-(1,2,2) lies "
+                     "outside the zone (nodes 1..2 x 1..2 x 1..2)");
   const cgsize_t imin[6] = {1, 1, 1, 1, 2, 2};
   const cgsize_t int_max = std::numeric_limits<int>::max();
-  const cgsize_t bad_donor[6] = {1, 1, int_max - 1, 1, 2, int_max}; // the size of the range
+  const cgsize_t bad_donor[6] = {1, 1, int_max - 1, 1, 2, int_max};  // the size of the range
   write_box("donor.cgns", imin, bad_donor);
   msg = error_of([&] { read_cgns(path("donor.cgns")); });
-  EXPECT_EQ(msg, path("donor.cgns") + ": zone 'box': connection 'cut' donor range "
-                                      "(1,1,2147483646)-(1,2,2147483647) lies outside the zone "
-                                      "(nodes 1..2 x 1..2 x 1..2)");
+  EXPECT_EQ(msg, path("donor.cgns") +
+                     ": zone 'box': connection 'cut' donor range "
+                     "(1,1,2147483646)-(1,2,2147483647) lies outside the zone "
+                     "(nodes 1..2 x 1..2 x 1..2)");
 }
 
 TEST_F(BadGrids, BcForABlockThatDoesNotExist) {
@@ -364,5 +363,5 @@ TEST_F(BadGrids, UnwritableOutputDirectory) {
   EXPECT_TRUE(fs::is_empty(path("out/run1")));
 }
 
-} // namespace
-} // namespace sg
+}  // namespace
+}  // namespace sg

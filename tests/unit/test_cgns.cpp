@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 class Cgns : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            fmt::format("sg_cgns_{}_{}",
@@ -38,8 +38,7 @@ Vec3 lattice_point(Index3 g) {
 // (reversed when negative). Interior nodes are moved off the lattice by a deterministic amount.
 Block lattice_block(const std::string& name, Index3 lo, Index3 hi, std::array<int, 3> axes) {
   Block b{name, {}, {}};
-  for (int d = 0; d < 3; ++d)
-    b.cells[d] = hi[std::abs(axes[d]) - 1] - lo[std::abs(axes[d]) - 1];
+  for (int d = 0; d < 3; ++d) b.cells[d] = hi[std::abs(axes[d]) - 1] - lo[std::abs(axes[d]) - 1];
   b.nodes.resize(std::size_t(b.cells.i + 1) * (b.cells.j + 1) * (b.cells.k + 1));
   for (int k = 0; k <= b.cells.k; ++k)
     for (int j = 0; j <= b.cells.j; ++j)
@@ -74,8 +73,7 @@ Grid sample_grid() {
     for (int s = 0; s < 6; ++s) {
       const Side side = static_cast<Side>(s);
       const bool connected = (b == 0 && side == Side::IMax) || (b == 1 && side == Side::JMax);
-      if (connected)
-        continue;
+      if (connected) continue;
       g.patches.push_back({b, whole_face(g.blocks[b], side), kinds[n % 3], names[n % 3]});
       ++n;
     }
@@ -139,7 +137,8 @@ void expect_same(const Grid& original, const Grid& read) {
   }
 }
 
-template <class F> std::string error_of(F&& f) {
+template <class F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -165,8 +164,7 @@ int zone_index(int fn, const std::string& name) {
     char zname[33];
     cgsize_t size[9];
     cg_zone_read(fn, 1, z, zname, size);
-    if (name == zname)
-      return z;
+    if (name == zname) return z;
   }
   return 0;
 }
@@ -258,8 +256,7 @@ TEST_F(Cgns, SolutionFieldsAtCellCentres) {
   for (std::size_t f = 0; f < fields.size(); ++f)
     for (const auto& b : g.blocks) {
       std::vector<double> v(b.cell_count());
-      for (std::size_t c = 0; c < v.size(); ++c)
-        v[c] = 1.0 + f + 1e-3 * c + 1.0 / (3 + c);
+      for (std::size_t c = 0; c < v.size(); ++c) v[c] = 1.0 + f + 1e-3 * c + 1.0 / (3 + c);
       fields[f].values.push_back(v);
     }
   write_cgns(path("s.cgns"), g, fields);
@@ -324,8 +321,7 @@ void write_raw_file(const std::string& file, CGNS_ENUMT(ZoneType_t) type, Extra&
     std::vector<double> x(27);
     for (const char* c : {"CoordinateX", "CoordinateY", "CoordinateZ"}) {
       int id = 0;
-      for (int n = 0; n < 27; ++n)
-        x[n] = (c[10] == 'X' ? n % 3 : c[10] == 'Y' ? n / 3 % 3 : n / 9);
+      for (int n = 0; n < 27; ++n) x[n] = (c[10] == 'X' ? n % 3 : c[10] == 'Y' ? n / 3 % 3 : n / 9);
       cg_coord_write(fn, base, zone, CGNS_ENUMV(RealDouble), c, x.data(), &id);
     }
   } else {
@@ -402,7 +398,7 @@ TEST_F(Cgns, OneSidedConnectionGetsItsReverse) {
 TEST_F(Cgns, FailedWriteLeavesExistingFile) {
   std::ofstream(path("g.cgns")) << "previous contents";
   Grid g = sample_grid();
-  g.blocks[1].name = "wing"; // duplicate zone name
+  g.blocks[1].name = "wing";  // duplicate zone name
   std::string msg = error_of([&] { write_cgns(path("g.cgns"), g); });
   EXPECT_TRUE(contains(msg, path("g.cgns") + ": block 2 name 'wing'")) << msg;
   EXPECT_EQ(read_bytes(path("g.cgns")), "previous contents");
@@ -420,5 +416,5 @@ TEST_F(Cgns, FailedWriteLeavesExistingFile) {
   EXPECT_EQ(read_bytes(path("g.cgns")), "previous contents");
 }
 
-} // namespace
-} // namespace sg
+}  // namespace
+}  // namespace sg

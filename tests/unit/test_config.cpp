@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 // The message of the InputError that f throws (printed, so that the test log shows every message
 // checked here), or a marker that none was thrown.
-template <class F> std::string error_of(F&& f) {
+template <class F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -40,12 +41,13 @@ bool one_line(const std::string& s) {
 }
 
 TEST(Config, DefaultsAndAValidCase) {
-  const CaseConfig c = parse_case("name = \"x\"\n[flow]\nmach = 0.5\nalpha_deg = 2\n"
-                                  "[reference]\nmoment_point = [0.25, 0, 0]\n",
-                                  "case.toml");
+  const CaseConfig c = parse_case(
+      "name = \"x\"\n[flow]\nmach = 0.5\nalpha_deg = 2\n"
+      "[reference]\nmoment_point = [0.25, 0, 0]\n",
+      "case.toml");
   EXPECT_EQ(c.name, "x");
   EXPECT_EQ(c.flow.mach, 0.5);
-  EXPECT_EQ(c.flow.alpha_deg, 2.0); // an integer where a number is expected
+  EXPECT_EQ(c.flow.alpha_deg, 2.0);  // an integer where a number is expected
   EXPECT_EQ(c.grid.type, "naca");
   // Integers and floats may be mixed in an array of numbers.
   EXPECT_EQ(c.reference.moment_point[0], 0.25);
@@ -103,8 +105,9 @@ TEST(Config, WrongTypeNamesKeyAndExpectedType) {
   EXPECT_TRUE(contains(msg, "case.toml: grid.airfoil = 12 has the wrong type; expected a string"))
       << msg;
   msg = parse_error("[reference]\nmoment_point = [0.25, 0]\n");
-  EXPECT_TRUE(contains(msg, "case.toml: reference.moment_point = [ 0.25, 0 ] has the wrong type; "
-                            "expected an array of three numbers"))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: reference.moment_point = [ 0.25, 0 ] has the wrong type; "
+                       "expected an array of three numbers"))
       << msg;
   msg = parse_error("name = 5\n");
   EXPECT_TRUE(contains(msg, "case.toml: name = 5 has the wrong type; expected a string")) << msg;
@@ -118,23 +121,27 @@ TEST(Config, WrongTypeNamesKeyAndExpectedType) {
 
 TEST(Config, OutOfRangeNamesKeyAndRange) {
   std::string msg = parse_error("[flow]\nmach = 12\n");
-  EXPECT_TRUE(contains(msg, "case.toml: flow.mach = 12 is out of range; expected a value in "
-                            "[0.01, 10]"))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: flow.mach = 12 is out of range; expected a value in "
+                       "[0.01, 10]"))
       << msg;
   msg = parse_error("[multigrid]\nlevels = 0\n");
-  EXPECT_TRUE(contains(msg, "case.toml: multigrid.levels = 0 is out of range; expected a value "
-                            "in [1, 8]"))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: multigrid.levels = 0 is out of range; expected a value "
+                       "in [1, 8]"))
       << msg;
   msg = parse_error("[flow]\nmach = nan\n");
   EXPECT_TRUE(contains(msg, "flow.mach = nan is out of range")) << msg;
   // Range checks see the value as written, not after narrowing to int: 2^32 + 96 is not 96.
   msg = parse_error("[grid]\nni = 4294967392\n");
-  EXPECT_TRUE(contains(msg, "case.toml: grid.ni = 4294967392 is out of range; expected a value in "
-                            "[8, 65536]"))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: grid.ni = 4294967392 is out of range; expected a value in "
+                       "[8, 65536]"))
       << msg;
   msg = parse_error("[numerics]\ndissipation = \"jst\"\n");
-  EXPECT_TRUE(contains(msg, "case.toml: numerics.dissipation = \"jst\" is not allowed; expected "
-                            "one of \"matrix\", \"scalar\""))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: numerics.dissipation = \"jst\" is not allowed; expected "
+                       "one of \"matrix\", \"scalar\""))
       << msg;
   msg = parse_error("[grid]\nni = 96\nn_wake = 48\n");
   EXPECT_TRUE(contains(msg, "case.toml: grid.n_wake = 48 leaves no cells on the airfoil")) << msg;
@@ -144,7 +151,7 @@ TEST(Config, SetOverrides) {
   const CaseConfig c = parse_case("[flow]\nmach = 0.8\n", "case.toml",
                                   {"flow.mach=0.5", "multigrid.cycle=V", "grid.airfoil=\"2412\""});
   EXPECT_EQ(c.flow.mach, 0.5);
-  EXPECT_EQ(c.multigrid.cycle, "V"); // a bare word is a string
+  EXPECT_EQ(c.multigrid.cycle, "V");  // a bare word is a string
   EXPECT_EQ(c.grid.airfoil, "2412");
 
   // The value is TOML: 2412 is an integer, not the string the key needs.
@@ -173,29 +180,34 @@ TEST(Config, GridFileTypesNeedAFile) {
   msg = parse_error("[grid]\ntype = \"cgns\"\n");
   EXPECT_EQ(msg, "case.toml: grid.type = \"cgns\" needs grid.file");
   msg = parse_error("[grid]\ntype = \"su2\"\nfile = \"g.su2\"\n");
-  EXPECT_TRUE(contains(msg, "case.toml: grid.type = \"su2\" is not allowed; expected one of "
-                            "\"naca\", \"plot3d\", \"cgns\""))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: grid.type = \"su2\" is not allowed; expected one of "
+                       "\"naca\", \"plot3d\", \"cgns\""))
       << msg;
 }
 
 TEST(Config, GridBcEntries) {
   const std::string head = "[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n";
-  const CaseConfig c = parse_case(head + "[[grid.bc]]\nblock = 2\nface = \"jmin\"\n"
-                                         "type = \"wall\"\nname = \"airfoil\"\n"
-                                         "[[grid.bc]]\nface = \"imax\"\ntype = \"farfield\"\n",
+  const CaseConfig c = parse_case(head +
+                                      "[[grid.bc]]\nblock = 2\nface = \"jmin\"\n"
+                                      "type = \"wall\"\nname = \"airfoil\"\n"
+                                      "[[grid.bc]]\nface = \"imax\"\ntype = \"farfield\"\n",
                                   "case.toml");
   ASSERT_EQ(c.grid.bc.size(), 2u);
   EXPECT_EQ(c.grid.bc[0].block, 2);
   EXPECT_EQ(c.grid.bc[0].face, "jmin");
-  EXPECT_EQ(c.grid.bc[1].block, 1); // the default
+  EXPECT_EQ(c.grid.bc[1].block, 1);  // the default
 
-  std::string msg = parse_error(head + "[[grid.bc]]\nface = \"imin\"\ntype = \"wall\"\n"
-                                       "[[grid.bc]]\nface = \"left\"\ntype = \"wall\"\n");
-  EXPECT_EQ(msg, "case.toml: grid.bc[2].face = \"left\" is not allowed; expected one of \"imin\", "
-                 "\"imax\", \"jmin\", \"jmax\", \"kmin\", \"kmax\"");
+  std::string msg = parse_error(head +
+                                "[[grid.bc]]\nface = \"imin\"\ntype = \"wall\"\n"
+                                "[[grid.bc]]\nface = \"left\"\ntype = \"wall\"\n");
+  EXPECT_EQ(msg,
+            "case.toml: grid.bc[2].face = \"left\" is not allowed; expected one of \"imin\", "
+            "\"imax\", \"jmin\", \"jmax\", \"kmin\", \"kmax\"");
   msg = parse_error(head + "[[grid.bc]]\nface = \"imin\"\ntype = \"inflow\"\n");
-  EXPECT_TRUE(contains(msg, "case.toml: grid.bc[1].type = \"inflow\" is not allowed; expected one "
-                            "of \"wall\", \"farfield\", \"symmetry\""))
+  EXPECT_TRUE(contains(msg,
+                       "case.toml: grid.bc[1].type = \"inflow\" is not allowed; expected one "
+                       "of \"wall\", \"farfield\", \"symmetry\""))
       << msg;
   msg = parse_error(head + "[[grid.bc]]\ntype = \"wall\"\n");
   EXPECT_TRUE(contains(msg, "case.toml: [[grid.bc]] entry 1 has no 'face'")) << msg;
@@ -206,7 +218,7 @@ TEST(Config, GridBcEntries) {
 }
 
 class CaseFiles : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            fmt::format("sg_config_{}_{}",
@@ -220,8 +232,9 @@ protected:
 TEST_F(CaseFiles, MissingCaseFile) {
   const std::string none = (dir_ / "none").string();
   std::string msg = error_of([&] { load_case(none); });
-  EXPECT_EQ(msg, none + ": cannot open the case file (expected a case directory with case.toml "
-                        "or a .toml file)");
+  EXPECT_EQ(msg, none +
+                     ": cannot open the case file (expected a case directory with case.toml "
+                     "or a .toml file)");
   // A directory without case.toml names the file it looked for.
   msg = error_of([&] { load_case(dir_.string()); });
   EXPECT_TRUE(contains(msg, (dir_ / "case.toml").string() + ": cannot open the case file")) << msg;
@@ -241,5 +254,5 @@ TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
       << msg;
 }
 
-} // namespace
-} // namespace sg
+}  // namespace
+}  // namespace sg

@@ -21,7 +21,13 @@ TEST(DivergenceGuard, NamesBlockCellAndPosition) {
   sp.max_cycles = 500;
   int cycles = 0;
   try {
-    run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { ++cycles; return mg.cycle(); }, nullptr);
+    run_steady(
+        mg.fine(), fp, ReferenceValues{}, sp,
+        [&] {
+          ++cycles;
+          return mg.cycle();
+        },
+        nullptr);
     FAIL() << "no divergence detected";
   } catch (const DivergenceError& e) {
     const std::string m = e.what();

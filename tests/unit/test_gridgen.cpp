@@ -52,8 +52,7 @@ std::vector<double> cell_volumes(const Block& b) {
       const Vec3 p[4] = {b.node(i, j, 0), b.node(i + 1, j, 0), b.node(i + 1, j + 1, 0),
                          b.node(i, j + 1, 0)};
       double a = 0;
-      for (int k = 0; k < 4; ++k)
-        a += p[k].x * p[(k + 1) % 4].y - p[(k + 1) % 4].x * p[k].y;
+      for (int k = 0; k < 4; ++k) a += p[k].x * p[(k + 1) % 4].y - p[(k + 1) % 4].x * p[k].y;
       v.push_back(0.5 * a * (b.node(i, j, 1).z - b.node(i, j, 0).z));
     }
   return v;
@@ -63,18 +62,17 @@ std::vector<double> cell_volumes(const Block& b) {
 std::vector<Vec3> section_polyline(const CGridSpec& s, int n = 20000) {
   const NacaSection sec = parse_naca(s.airfoil, s.sharp_te);
   std::vector<Vec3> p;
-  for (int k = 0; k <= n; ++k) { // lower surface from the trailing edge to the nose
+  for (int k = 0; k <= n; ++k) {  // lower surface from the trailing edge to the nose
     const double x = 0.5 * (1 + std::cos(std::numbers::pi * k / n));
     const Point2 q = sec.surface(x, false);
     p.push_back({q.x, q.y, 0});
   }
-  for (int k = 1; k <= n; ++k) { // upper surface back to the trailing edge
+  for (int k = 1; k <= n; ++k) {  // upper surface back to the trailing edge
     const double x = 0.5 * (1 - std::cos(std::numbers::pi * k / n));
     const Point2 q = sec.surface(x, true);
     p.push_back({q.x, q.y, 0});
   }
-  if (!sec.sharp_te)
-    p.push_back(p.front()); // the base closes the polygon
+  if (!sec.sharp_te) p.push_back(p.front());  // the base closes the polygon
   return p;
 }
 
@@ -96,13 +94,12 @@ TEST(NacaSection, FourDigitThicknessEquation) {
   EXPECT_NEAR(naca_half_thickness("0012", false, 0.3), 0.06002, 1e-5);
   for (double x : {0.0, 0.0125, 0.05, 0.25, 0.5, 0.8, 1.0})
     EXPECT_NEAR(naca_half_thickness("0012", false, x), naca4_yt(0.12, x), 1e-15) << x;
-  EXPECT_NEAR(naca_half_thickness("0012", false, 1.0), 0.00126, 1e-6); // blunt trailing edge
+  EXPECT_NEAR(naca_half_thickness("0012", false, 1.0), 0.00126, 1e-6);  // blunt trailing edge
   // Maximum thickness 12 % near 30 % chord.
   double best = 0, x_best = 0;
   for (int k = 0; k <= 10000; ++k) {
     const double x = k / 10000.0, y = naca_half_thickness("0012", false, x);
-    if (y > best)
-      best = y, x_best = x;
+    if (y > best) best = y, x_best = x;
   }
   EXPECT_NEAR(2 * best, 0.12, 2e-4);
   EXPECT_NEAR(x_best, 0.30, 0.01);
@@ -112,19 +109,19 @@ TEST(NacaSection, FourDigitThicknessEquation) {
 
 TEST(NacaSection, VassbergJamesonSharpTrailingEdge) {
   const double c0 = naca4_closing_chord();
-  EXPECT_NEAR(c0, 1.008930411365, 1e-11); // Vassberg & Jameson 2010
+  EXPECT_NEAR(c0, 1.008930411365, 1e-11);  // Vassberg & Jameson 2010
   EXPECT_NEAR(naca4_yt(0.12, c0), 0.0, 1e-15);
-  EXPECT_EQ(naca_half_thickness("0012", true, 1.0), 0.0); // closed exactly at x = 1
+  EXPECT_EQ(naca_half_thickness("0012", true, 1.0), 0.0);  // closed exactly at x = 1
   EXPECT_LT(naca_half_thickness("0012", true, 1 - 1e-6), 1e-6);
   EXPECT_GT(naca_half_thickness("0012", true, 1 - 1e-6), 0.0);
-  for (double x : {0.01, 0.3, 0.7, 0.99}) // the original equation rescaled by the chord c0
+  for (double x : {0.01, 0.3, 0.7, 0.99})  // the original equation rescaled by the chord c0
     EXPECT_NEAR(naca_half_thickness("0012", true, x), naca4_yt(0.12, c0 * x) / c0, 1e-15) << x;
 }
 
 TEST(NacaSection, CamberAndSurface) {
   const NacaSection s = parse_naca("2412", true);
   EXPECT_FALSE(s.symmetric());
-  EXPECT_NEAR(s.camber(0.4), 0.02, 1e-15); // maximum camber 2 % at 40 %
+  EXPECT_NEAR(s.camber(0.4), 0.02, 1e-15);  // maximum camber 2 % at 40 %
   EXPECT_NEAR(s.camber_slope(0.4), 0.0, 1e-15);
   EXPECT_EQ(s.camber(0.0), 0.0);
   EXPECT_NEAR(s.camber(1.0), 0.0, 1e-15);
@@ -142,15 +139,13 @@ TEST(NacaSection, CamberAndSurface) {
 TEST(NacaSection, Naca65A004MatchesReferenceOrdinates) {
   const std::string path = std::string(STILLGRID_REFERENCE_DIR) + "/naca65a004_ordinates.csv";
   std::ifstream in(path);
-  if (!in)
-    GTEST_SKIP() << "reference ordinates not found: " << path;
+  if (!in) GTEST_SKIP() << "reference ordinates not found: " << path;
   std::string line;
   int rows = 0;
   bool header = true;
   while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#')
-      continue;
-    if (header) { // x_pct,half_thickness_pct_ZONA,half_thickness_frac_AGARD765_SDPM
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {  // x_pct,half_thickness_pct_ZONA,half_thickness_frac_AGARD765_SDPM
       header = false;
       continue;
     }
@@ -173,24 +168,22 @@ TEST(NacaSection, Naca65ASmoothAndScaled) {
   for (int k = 1; k <= 4000; ++k) {
     const double x = k / 4000.0, y = naca_half_thickness("65A004", true, x);
     const int sign = y >= prev ? 1 : -1;
-    if (sign != last_sign)
-      ++sign_changes;
+    if (sign != last_sign) ++sign_changes;
     last_sign = sign;
-    if (y > y_max)
-      y_max = y, x_max = x;
+    if (y > y_max) y_max = y, x_max = x;
     prev = y;
   }
   EXPECT_EQ(sign_changes, 1);
   EXPECT_NEAR(2 * y_max, 0.04, 2e-4);
   EXPECT_GT(x_max, 0.38);
   EXPECT_LT(x_max, 0.47);
-  EXPECT_EQ(naca_half_thickness("65A004", true, 1.0), 0.0); // closed trailing edge
+  EXPECT_EQ(naca_half_thickness("65A004", true, 1.0), 0.0);  // closed trailing edge
   EXPECT_NEAR(naca_half_thickness("65A006", true, 0.3),
               1.5 * naca_half_thickness("65A004", true, 0.3), 1e-15);
   const NacaSection s = parse_naca("65A004", false);
   EXPECT_EQ(s.family, NacaFamily::Series65A);
   EXPECT_TRUE(s.sharp_te);
-  EXPECT_GT(s.le_radius(), 5e-4); // about 0.1 % chord
+  EXPECT_GT(s.le_radius(), 5e-4);  // about 0.1 % chord
   EXPECT_LT(s.le_radius(), 1.5e-3);
 }
 
@@ -215,10 +208,9 @@ TEST(Distribution, GeometricEndsAndRatio) {
   EXPECT_EQ(s.back(), 25.0);
   EXPECT_NEAR(s[1], 1e-3, 1e-12);
   const double r = geometric_ratio(32, 25.0, 1e-3);
-  for (int k = 1; k < 32; ++k)
-    EXPECT_NEAR((s[k + 1] - s[k]) / (s[k] - s[k - 1]), r, 1e-9);
-  EXPECT_NEAR(geometric_ratio(10, 1.0, 0.1), 1.0, 1e-12); // uniform
-  EXPECT_LT(geometric_ratio(10, 1.0, 0.2), 1.0);          // shrinking
+  for (int k = 1; k < 32; ++k) EXPECT_NEAR((s[k + 1] - s[k]) / (s[k] - s[k - 1]), r, 1e-9);
+  EXPECT_NEAR(geometric_ratio(10, 1.0, 0.1), 1.0, 1e-12);  // uniform
+  EXPECT_LT(geometric_ratio(10, 1.0, 0.2), 1.0);           // shrinking
 }
 
 TEST(Distribution, VinokurEndSpacings) {
@@ -228,16 +220,14 @@ TEST(Distribution, VinokurEndSpacings) {
     const std::vector<double> s = vinokur_distribution(64, d0, d1);
     EXPECT_EQ(s.front(), 0.0);
     EXPECT_EQ(s.back(), 1.0);
-    for (int k = 0; k < 64; ++k)
-      EXPECT_GT(s[k + 1], s[k]);
+    for (int k = 0; k < 64; ++k) EXPECT_GT(s[k + 1], s[k]);
     // The prescribed end slopes ds/dξ are the first and last cells up to O(δ/n) (δ the
     // stretching parameter, 4.7 for the strongest case here).
     EXPECT_NEAR(s[1] / d0, 1.0, 0.1) << d0 << " " << d1;
     EXPECT_NEAR((1 - s[63]) / d1, 1.0, 0.1) << d0 << " " << d1;
   }
   const std::vector<double> u = vinokur_distribution(64, 1.0 / 64, 1.0 / 64);
-  for (int k = 0; k <= 64; ++k)
-    EXPECT_NEAR(u[k], k / 64.0, 1e-12);
+  for (int k = 0; k <= 64; ++k) EXPECT_NEAR(u[k], k / 64.0, 1e-12);
 }
 
 // ---- the C grid --------------------------------------------------------------------------------
@@ -257,7 +247,7 @@ TEST(CGrid, LayoutPatchesAndConnections) {
   EXPECT_EQ(b.node(16, 0, 0).y, 0.0);
   EXPECT_GE(b.node(0, 0, 0).x, 1 + s.farfield);
   EXPECT_EQ(b.node(0, 0, 0).x, b.node(ni, 0, 0).x);
-  for (int j = 0; j <= nj; ++j) // vertical exit lines, lower one below the cut
+  for (int j = 0; j <= nj; ++j)  // vertical exit lines, lower one below the cut
     for (int i : {0, ni}) {
       EXPECT_EQ(b.node(i, j, 0).x, b.node(0, 0, 0).x);
       if (j > 0) {
@@ -275,8 +265,7 @@ TEST(CGrid, LayoutPatchesAndConnections) {
 
   auto count = [&](const std::string& name) {
     int n = 0;
-    for (const auto& p : g.patches)
-      n += p.name == name;
+    for (const auto& p : g.patches) n += p.name == name;
     return n;
   };
   EXPECT_EQ(g.patches.size(), 6u);
@@ -342,8 +331,7 @@ TEST(CGrid, PositiveVolumes) {
     const std::vector<double> v = cell_volumes(g.blocks[0]);
     ASSERT_EQ(long(v.size()), g.cell_count());
     int bad = 0;
-    for (double x : v)
-      bad += !(x > 0);
+    for (double x : v) bad += !(x > 0);
     EXPECT_EQ(bad, 0) << c.airfoil << (c.sharp ? " sharp " : " blunt ") << c.n_airfoil << "x"
                       << c.n_wake << "x" << c.n_normal;
   }
@@ -388,8 +376,7 @@ TEST(CGrid, WakeCutNodesCoincideBitForBit) {
         }
       // The cut runs downstream from the trailing edge / base mid point (1, 0).
       EXPECT_EQ(b.node(n_wake, 0, 0).x, 1.0);
-      for (int i = 0; i < n_wake; ++i)
-        EXPECT_GT(b.node(i, 0, 0).x, b.node(i + 1, 0, 0).x);
+      for (int i = 0; i < n_wake; ++i) EXPECT_GT(b.node(i, 0, 0).x, b.node(i + 1, 0, 0).x);
     }
 }
 
@@ -427,7 +414,7 @@ TEST(CGrid, WallNodesLieOnTheSection) {
           EXPECT_EQ(p.y < 0, i < 16 + 64) << i;
         }
       }
-      for (int q = 0; q <= base; ++q) { // a blunt base lies on x = 1
+      for (int q = 0; q <= base; ++q) {  // a blunt base lies on x = 1
         EXPECT_EQ(b.node(16 + q, 0, 0).x, 1.0);
         EXPECT_EQ(b.node(16 + 128 - q, 0, 0).x, 1.0);
       }
@@ -465,7 +452,7 @@ TEST(CGrid, FirstCellHeightAndOrthogonality) {
 }
 
 TEST(CGrid, Quality) {
-  const CGridSpec s; // the defaults: NACA 0012 (sharp), 128 + 2×32 by 32 cells
+  const CGridSpec s;  // the defaults: NACA 0012 (sharp), 128 + 2×32 by 32 cells
   const CGridQuality q = measure_cgrid(make_airfoil_cgrid(s), s);
   EXPECT_GT(q.min_angle_deg, 45.0);
   EXPECT_LT(q.max_area_ratio, 2.0);
@@ -497,7 +484,7 @@ TEST(CGrid, BadSpecsThrowInputError) {
   expect_bad(s, "n_airfoil");
   s = {};
   s.sharp_te = false;
-  s.n_airfoil = 18; // 4 of them on the base
+  s.n_airfoil = 18;  // 4 of them on the base
   expect_bad(s, "n_airfoil");
   s = {};
   s.n_wake = 1;
@@ -513,7 +500,7 @@ TEST(CGrid, BadSpecsThrowInputError) {
   s = {};
   s.wall_spacing = -1e-3;
   expect_bad(s, "wall_spacing");
-  s.wall_spacing = 1.0; // 32 cells cannot stretch outwards from a 1-chord first cell
+  s.wall_spacing = 1.0;  // 32 cells cannot stretch outwards from a 1-chord first cell
   expect_bad(s, "wall_spacing");
   s = {};
   s.span = 0;
@@ -524,4 +511,4 @@ TEST(CGrid, BadSpecsThrowInputError) {
   EXPECT_NO_THROW(validate(CGridSpec{}));
 }
 
-} // namespace
+}  // namespace

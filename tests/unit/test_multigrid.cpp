@@ -20,14 +20,34 @@ FlowParams channel_params() {
 Grid two_box_grid() {
   Grid g;
   const Index3 n{8, 8, 4};
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return Vec3{s, t, 0.5 * u}; }, "a"));
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return Vec3{1 + s, t, 0.5 * u}; }, "b"));
+  g.blocks.push_back(mapped_block(
+      n,
+      [](real s, real t, real u) {
+        return Vec3{s, t, 0.5 * u};
+      },
+      "a"));
+  g.blocks.push_back(mapped_block(
+      n,
+      [](real s, real t, real u) {
+        return Vec3{1 + s, t, 0.5 * u};
+      },
+      "b"));
   for (int b = 0; b < 2; ++b)
     for (int s = 0; s < 6; ++s)
       if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
         g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "ff"});
-  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax), whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "c"});
-  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin), whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "c"});
+  g.connections.push_back({0,
+                           1,
+                           whole_face(g.blocks[0], Side::IMax),
+                           whole_face(g.blocks[1], Side::IMin),
+                           {1, 2, 3},
+                           "c"});
+  g.connections.push_back({1,
+                           0,
+                           whole_face(g.blocks[1], Side::IMin),
+                           whole_face(g.blocks[0], Side::IMax),
+                           {1, 2, 3},
+                           "c"});
   return g;
 }
 
@@ -71,7 +91,8 @@ TEST(Multigrid, RestrictionConservesSums) {
   const Layout& F = f.lay();
   for (int j = 0; j < F.n.j; ++j)
     for (int i = 0; i < F.n.i; ++i)
-      for (int q = 0; q < NVAR; ++q) f.W.c[q][F.idx(i, j, 0)] = 1 + 0.01 * i * (q + 1) + 0.003 * j * j;
+      for (int q = 0; q < NVAR; ++q)
+        f.W.c[q][F.idx(i, j, 0)] = 1 + 0.01 * i * (q + 1) + 0.003 * j * j;
   mg.restrict_solution(0);
   const FlowBlock& c = mg.level(1).blocks[0];
   const Layout& C = c.lay();
@@ -90,7 +111,9 @@ TEST(Multigrid, ProlongationExactForLinearFields) {
   FlowParams fp;
   fp.inf = freestream(0.5, 0, 0, fp.gas);
   Multigrid mg(g, "boxes", fp, RkParams{}, {2, 2});
-  auto linear = [](Vec3 x, int q) { return 0.1 * (q + 1) + 0.3 * x.x - 0.2 * x.y + 0.05 * q * x.z; };
+  auto linear = [](Vec3 x, int q) {
+    return 0.1 * (q + 1) + 0.3 * x.x - 0.2 * x.y + 0.05 * q * x.z;
+  };
   for (int b = 0; b < 2; ++b) {
     FlowBlock& c = mg.level(1).blocks[b];
     const Layout& C = c.lay();
@@ -136,8 +159,8 @@ TEST(Multigrid, SameSolutionAsSingleGrid) {
   Layout L;
   for (int levels : {1, 3}) {
     Multigrid mg(g, "bump", fp, rk, {levels, 2});
-    const SteadyResult r =
-        run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+    const SteadyResult r = run_steady(
+        mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
     EXPECT_TRUE(r.converged) << levels << " levels: " << r.drop << " orders in " << r.cycles;
     sol.push_back(mg.fine().blocks[0].W);
     L = mg.fine().blocks[0].lay();
@@ -148,7 +171,8 @@ TEST(Multigrid, SameSolutionAsSingleGrid) {
   for (int j = 0; j < 16; ++j)
     for (int i = 0; i < 32; ++i)
       for (int q = 0; q < NVAR; ++q)
-        worst = std::max(worst, std::abs(sol[0].c[q][L.idx(i, j, 0)] - sol[1].c[q][L.idx(i, j, 0)]));
+        worst =
+            std::max(worst, std::abs(sol[0].c[q][L.idx(i, j, 0)] - sol[1].c[q][L.idx(i, j, 0)]));
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(cycles[1] * 3, cycles[0]) << "multigrid should converge much faster";
 }

@@ -30,18 +30,28 @@ void evaluate(Level& lv, const FlowParams& fp) {
 Grid two_block_grid() {
   Grid g;
   const Index3 n{8, 7, 6};
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "left"));
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "right"));
+  g.blocks.push_back(mapped_block(
+      n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "left"));
+  g.blocks.push_back(mapped_block(
+      n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "right"));
   perturb(g.blocks[0], 0.2, 11);
   perturb(g.blocks[1], 0.2, 12);
   for (int b = 0; b < 2; ++b)
     for (int s = 0; s < 6; ++s)
       if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
         g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "farfield"});
-  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax),
-                           whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "cut"});
-  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin),
-                           whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "cut"});
+  g.connections.push_back({0,
+                           1,
+                           whole_face(g.blocks[0], Side::IMax),
+                           whole_face(g.blocks[1], Side::IMin),
+                           {1, 2, 3},
+                           "cut"});
+  g.connections.push_back({1,
+                           0,
+                           whole_face(g.blocks[1], Side::IMin),
+                           whole_face(g.blocks[0], Side::IMax),
+                           {1, 2, 3},
+                           "cut"});
   return g;
 }
 
@@ -78,7 +88,8 @@ TEST(Operator, ConnectionGhostsCopyNeighbourCells) {
     const Layout& L = lv.blocks[b].lay();
     for (int k = 0; k < L.n.k; ++k)
       for (int j = 0; j < L.n.j; ++j)
-        for (int i = 0; i < L.n.i; ++i) lv.blocks[b].W.c[0][L.idx(i, j, k)] = 1 + b + 1e-3 * i + 1e-5 * j;
+        for (int i = 0; i < L.n.i; ++i)
+          lv.blocks[b].W.c[0][L.idx(i, j, k)] = 1 + b + 1e-3 * i + 1e-5 * j;
   }
   fill_ghosts(lv, fp);
   const Layout& L = lv.blocks[0].lay();

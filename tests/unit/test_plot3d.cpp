@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 
 // A per-test scratch directory, removed afterwards (tests may run in parallel).
 class Plot3d : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            fmt::format("sg_plot3d_{}_{}",
@@ -67,13 +67,11 @@ void expect_same_nodes(const Grid& a, const Grid& b, real tol = 0) {
 
 void put_i32(std::string& s, std::int32_t v) {
   const auto u = std::bit_cast<std::uint32_t>(v);
-  for (int k = 0; k < 4; ++k)
-    s.push_back(char(u >> (8 * k)));
+  for (int k = 0; k < 4; ++k) s.push_back(char(u >> (8 * k)));
 }
 void put_f64(std::string& s, double v) {
   const auto u = std::bit_cast<std::uint64_t>(v);
-  for (int k = 0; k < 8; ++k)
-    s.push_back(char(u >> (8 * k)));
+  for (int k = 0; k < 8; ++k) s.push_back(char(u >> (8 * k)));
 }
 void put_f32(std::string& s, float v) {
   put_i32(s, std::bit_cast<std::int32_t>(v));
@@ -81,11 +79,9 @@ void put_f32(std::string& s, float v) {
 
 std::string header_ints(const Grid& g, bool with_count) {
   std::string s;
-  if (with_count)
-    put_i32(s, std::int32_t(g.blocks.size()));
+  if (with_count) put_i32(s, std::int32_t(g.blocks.size()));
   for (const auto& b : g.blocks)
-    for (int d = 0; d < 3; ++d)
-      put_i32(s, b.cells[d] + 1);
+    for (int d = 0; d < 3; ++d) put_i32(s, b.cells[d] + 1);
   return s;
 }
 
@@ -93,10 +89,8 @@ std::string header_ints(const Grid& g, bool with_count) {
 std::string coordinates(const Block& b, bool single, int only = -1) {
   std::string s;
   for (int d = 0; d < 3; ++d) {
-    if (only >= 0 && d != only)
-      continue;
-    for (const auto& p : b.nodes)
-      single ? put_f32(s, float(p[d])) : put_f64(s, p[d]);
+    if (only >= 0 && d != only) continue;
+    for (const auto& p : b.nodes) single ? put_f32(s, float(p[d])) : put_f64(s, p[d]);
   }
   return s;
 }
@@ -120,12 +114,12 @@ std::string read_bytes(const std::string& path) {
 
 Grid float_rounded(Grid g) {
   for (auto& b : g.blocks)
-    for (auto& p : b.nodes)
-      p = {real(float(p.x)), real(float(p.y)), real(float(p.z))};
+    for (auto& p : b.nodes) p = {real(float(p.x)), real(float(p.y)), real(float(p.z))};
   return g;
 }
 
-template <class F> std::string error_of(F&& f) {
+template <class F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -150,7 +144,7 @@ TEST_F(Plot3d, FortranBinaryRoundTripIsExact) {
   EXPECT_FALSE(fs::exists(path("g.x.tmp")));
   // Fortran layout: 3 records of header and one per block, each framed by its length.
   const std::string bytes = read_bytes(path("g.x"));
-  EXPECT_EQ(bytes.size(), 12u + 32u + (24u * 60 + 8) + (24u * 36 + 8)); // 60 and 36 nodes
+  EXPECT_EQ(bytes.size(), 12u + 32u + (24u * 60 + 8) + (24u * 36 + 8));  // 60 and 36 nodes
   EXPECT_EQ(bytes.substr(0, 12), record(header_ints(g, true).substr(0, 4)));
 }
 
@@ -186,8 +180,7 @@ TEST_F(Plot3d, FortranOneRecordPerCoordinate) {
   const Grid g = sample_grid();
   std::string bytes = record(header_ints(g, true).substr(0, 4)) + record(header_ints(g, false));
   for (const auto& b : g.blocks)
-    for (int d = 0; d < 3; ++d)
-      bytes += record(coordinates(b, false, d));
+    for (int d = 0; d < 3; ++d) bytes += record(coordinates(b, false, d));
   write_bytes(path("g.x"), bytes);
   expect_same_nodes(g, read_plot3d(path("g.x")));
 }
@@ -200,10 +193,11 @@ TEST_F(Plot3d, FortranSingleBlockWithoutCount) {
 }
 
 TEST_F(Plot3d, AsciiWithFortranExponents) {
-  write_bytes(path("g.xyz"), "1\n 2 2 2\n"
-                             "0.0D+00 1.0D+00 0 1  0 1 0 1\n"
-                             "0 0 2.5d-1 2.5E-1 0 0 .25 +0.25\n"
-                             "0 0 0 0 -1.5 -1.5 -1.5 -1.5\n");
+  write_bytes(path("g.xyz"),
+              "1\n 2 2 2\n"
+              "0.0D+00 1.0D+00 0 1  0 1 0 1\n"
+              "0 0 2.5d-1 2.5E-1 0 0 .25 +0.25\n"
+              "0 0 0 0 -1.5 -1.5 -1.5 -1.5\n");
   const Grid g = read_plot3d(path("g.xyz"));
   ASSERT_EQ(g.blocks.size(), 1u);
   EXPECT_EQ(g.blocks[0].name, "block1");
@@ -228,8 +222,8 @@ TEST_F(Plot3d, TruncatedFortranNamesPathAndBlock) {
   write_bytes(path("cut.x"), bytes);
   const std::string msg = error_of([&] { read_plot3d(path("cut.x")); });
   // Block 2 has 36 nodes: its record held 864 bytes, 100 - 4 (end marker) of them are gone.
-  EXPECT_TRUE(contains(msg, path("cut.x") +
-                                ": block 2: expected 3*36 float64 coordinates, file ends after 96"))
+  EXPECT_TRUE(contains(
+      msg, path("cut.x") + ": block 2: expected 3*36 float64 coordinates, file ends after 96"))
       << msg;
 }
 
@@ -246,8 +240,7 @@ TEST_F(Plot3d, TruncatedRawAndAscii) {
   std::vector<std::string> tokens{std::istream_iterator<std::string>(in), {}};
   tokens.resize(tokens.size() - 5);
   std::string text;
-  for (const auto& t : tokens)
-    text += t + "\n";
+  for (const auto& t : tokens) text += t + "\n";
   write_bytes(path("cut.xyz"), text);
   msg = error_of([&] { read_plot3d(path("cut.xyz")); });
   EXPECT_TRUE(
@@ -315,5 +308,5 @@ TEST_F(Plot3d, OverwriteReplacesWholeFile) {
   expect_same_nodes(g, read_plot3d(path("g.x")));
 }
 
-} // namespace
-} // namespace sg
+}  // namespace
+}  // namespace sg

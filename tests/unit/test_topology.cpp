@@ -24,8 +24,7 @@ Block make_block(const std::string& name, Index3 cells, const std::function<Vec3
   b.nodes.resize(std::size_t(cells.i + 1) * (cells.j + 1) * (cells.k + 1));
   for (int k = 0; k <= cells.k; ++k)
     for (int j = 0; j <= cells.j; ++j)
-      for (int i = 0; i <= cells.i; ++i)
-        b.node(i, j, k) = pos({i, j, k});
+      for (int i = 0; i <= cells.i; ++i) b.node(i, j, k) = pos({i, j, k});
   return b;
 }
 
@@ -55,12 +54,12 @@ void patch_free_faces(Grid& g) {
       bool connected = false;
       for (const auto& c : g.connections)
         connected |= c.block_a == b && c.range_a.side(g.blocks[b]) == static_cast<Side>(s);
-      if (!connected)
-        g.patches.push_back({b, whole, BcType::Farfield, "farfield"});
+      if (!connected) g.patches.push_back({b, whole, BcType::Farfield, "farfield"});
     }
 }
 
-template <class F> std::string error_of(F&& f) {
+template <class F>
+std::string error_of(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
@@ -76,8 +75,7 @@ bool contains(const std::string& s, const std::string& part) {
 // Inverse of a signed permutation in the CGNS transform convention.
 std::array<int, 3> inverse(std::array<int, 3> t) {
   std::array<int, 3> r{};
-  for (int d = 0; d < 3; ++d)
-    r[std::abs(t[d]) - 1] = (t[d] > 0 ? 1 : -1) * (d + 1);
+  for (int d = 0; d < 3; ++d) r[std::abs(t[d]) - 1] = (t[d] > 0 ? 1 : -1) * (d + 1);
   return r;
 }
 
@@ -128,11 +126,10 @@ TEST(FindConnections, FaceSplitBetweenTwoNeighbours) {
   g.blocks.push_back(lattice_block("b", {2, 0, 0}, {4, 1, 2}, {1, 2, 3}));
   g.blocks.push_back(lattice_block("c", {2, 1, 0}, {4, 4, 2}, {2, -1, 3}));
   find_connections(g);
-  ASSERT_EQ(g.connections.size(), 6u); // a-b, a-c and b-c (b's jmax against c), both sides
+  ASSERT_EQ(g.connections.size(), 6u);  // a-b, a-c and b-c (b's jmax against c), both sides
   int from_a = 0;
   for (const auto& c : g.connections) {
-    if (c.block_a != 0)
-      continue;
+    if (c.block_a != 0) continue;
     ++from_a;
     EXPECT_EQ(c.range_a.begin.i, 2);
     EXPECT_EQ(c.range_a.end.i, 2);
@@ -175,8 +172,7 @@ Block c_grid_block() {
                                    {2.0, 0, 0},
                                    {2.5, 0, 0}}};
   auto normal = [](int i) -> Vec3 {
-    if (i == 5)
-      return {-1, 0, 0};
+    if (i == 5) return {-1, 0, 0};
     return {0, i < 5 ? -1.0 : 1.0, 0};
   };
   return make_block("cgrid", {10, 3, 2}, [&](Index3 p) {
@@ -291,7 +287,7 @@ TEST(ValidateTopology, BadTransforms) {
   g.connections[0].transform = {1, 1, 3};
   EXPECT_TRUE(contains(error_of([&] { validate_topology(g, "s"); }), "signed permutation"));
   g = valid_two_boxes();
-  g.connections[0].transform[0] = -g.connections[0].transform[0]; // normal of imax is i
+  g.connections[0].transform[0] = -g.connections[0].transform[0];  // normal of imax is i
   EXPECT_TRUE(contains(error_of([&] { validate_topology(g, "s"); }), "face normal"));
 }
 
@@ -309,10 +305,10 @@ TEST(ValidateTopology, RangeOffTheBlock) {
 TEST(ValidateTopology, CGridWakeMismatch) {
   Grid g = c_grid();
   find_connections(g);
-  g.blocks[0].node(1, 0, 1).x += 0.01; // lower wake only: no longer coincident with upper
+  g.blocks[0].node(1, 0, 1).x += 0.01;  // lower wake only: no longer coincident with upper
   const std::string msg = error_of([&] { validate_topology(g, "naca.cgns"); });
   EXPECT_TRUE(contains(msg, "block 'cgrid' jmin -> block 'cgrid' jmin")) << msg;
 }
 
-} // namespace
-} // namespace sg
+}  // namespace
+}  // namespace sg

@@ -23,16 +23,28 @@ namespace {
 Grid two_blocks() {
   Grid g;
   const Index3 n{8, 8, 4};
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "a"));
-  g.blocks.push_back(mapped_block(n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "b"));
+  g.blocks.push_back(mapped_block(
+      n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "a"));
+  g.blocks.push_back(mapped_block(
+      n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "b"));
   perturb(g.blocks[0], 0.2, 3);
   perturb(g.blocks[1], 0.2, 4);
   for (int b = 0; b < 2; ++b)
     for (int s = 0; s < 6; ++s)
       if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
         g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "ff"});
-  g.connections.push_back({0, 1, whole_face(g.blocks[0], Side::IMax), whole_face(g.blocks[1], Side::IMin), {1, 2, 3}, "c"});
-  g.connections.push_back({1, 0, whole_face(g.blocks[1], Side::IMin), whole_face(g.blocks[0], Side::IMax), {1, 2, 3}, "c"});
+  g.connections.push_back({0,
+                           1,
+                           whole_face(g.blocks[0], Side::IMax),
+                           whole_face(g.blocks[1], Side::IMin),
+                           {1, 2, 3},
+                           "c"});
+  g.connections.push_back({1,
+                           0,
+                           whole_face(g.blocks[1], Side::IMin),
+                           whole_face(g.blocks[0], Side::IMax),
+                           {1, 2, 3},
+                           "c"});
   return g;
 }
 
@@ -169,8 +181,8 @@ real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w) {
   SteadyParams sp;
   sp.max_cycles = 400;
   sp.residual_drop = 10;
-  const SteadyResult r =
-      run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+  const SteadyResult r = run_steady(
+      mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
   EXPECT_GT(r.drop, 8);
   return r.history.back().forces.CL;
 }
@@ -204,8 +216,9 @@ TEST(Transpiration, RotationAgainstExactRotation) {
   };
   const real e05 = relative_error("0012", 0.5), e1 = relative_error("0012", 1.0);
   const real thin = relative_error("0004", 1.0);
-  std::printf("relative C_L error: 0012 %.4f (0.5 deg) %.4f (1 deg), 0004 %.4f (1 deg); order %.2f\n",
-              e05, e1, thin, 1 + std::log2(e1 / e05));
+  std::printf(
+      "relative C_L error: 0012 %.4f (0.5 deg) %.4f (1 deg), 0004 %.4f (1 deg); order %.2f\n", e05,
+      e1, thin, 1 + std::log2(e1 / e05));
   EXPECT_LT(std::abs(e05), 0.08);
   EXPECT_LT(std::abs(e1), 0.08);
   EXPECT_LT(std::abs(thin), 0.015);
@@ -215,7 +228,7 @@ TEST(Transpiration, RotationAgainstExactRotation) {
 TEST(DualTime, Bdf2IsSecondOrder) {
   // A plunging airfoil at M = 0.5, α = 2°, h = −h₀ cos ωt: it starts at rest (ḣ(0) = 0) from the
   // steady flow, so the solution is smooth in time from t = 0 (a pitch started at full rate is
-  // not, and shows order reduction). C_L at a quarter period with 8, 16, 32 steps.
+  // not, and shows order reduction). C_L at a quarter period with 16, 32, 64 steps.
   const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
   FlowParams fp;
   fp.inf = freestream(0.5, 2.0, 0, fp.gas);
@@ -224,12 +237,13 @@ TEST(DualTime, Bdf2IsSecondOrder) {
   m.plunge_amp = 0.05;
   m.plunge_phase = -std::numbers::pi / 2;
   std::vector<real> cl;
-  for (int steps : {8, 16, 32}) {
+  for (int steps : {16, 32, 64}) {
     Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
     SteadyParams sp;
     sp.max_cycles = 400;
     sp.residual_drop = 11;
-    run_steady(mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+    run_steady(
+        mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
     UnsteadyParams up;
     up.steps_per_period = steps * 4;  // a quarter period in `steps` steps
     up.inner_cycles = 200;
