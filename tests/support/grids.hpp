@@ -73,3 +73,32 @@ inline Grid bump_channel(int ni, int nj, real bump = 0.05) {
 }
 
 }  // namespace sg::testing
+
+namespace sg::testing {
+
+// Two blocks of n cells covering s ∈ [0, ½] and [½, 1] of `map`, interior nodes perturbed by
+// `amp` (boundary nodes kept, so the shared face still matches), joined by a connection on that
+// face (both sides), far field on every other face.
+inline Grid split_pair(Index3 n, const std::function<Vec3(real, real, real)>& map, real amp = 0,
+                       unsigned seed = 1) {
+  Grid g;
+  g.blocks.push_back(mapped_block(
+      n, [&](real s, real t, real u) { return map(0.5 * s, t, u); }, "a"));
+  g.blocks.push_back(mapped_block(
+      n, [&](real s, real t, real u) { return map(0.5 + 0.5 * s, t, u); }, "b"));
+  if (amp > 0) {
+    perturb(g.blocks[0], amp, seed);
+    perturb(g.blocks[1], amp, seed + 1);
+  }
+  for (int b = 0; b < 2; ++b)
+    for (int s = 0; s < 6; ++s)
+      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
+        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "farfield"});
+  const FaceRange a_face = whole_face(g.blocks[0], Side::IMax);
+  const FaceRange b_face = whole_face(g.blocks[1], Side::IMin);
+  g.connections.push_back({0, 1, a_face, b_face, {1, 2, 3}, "cut"});
+  g.connections.push_back({1, 0, b_face, a_face, {1, 2, 3}, "cut"});
+  return g;
+}
+
+}  // namespace sg::testing

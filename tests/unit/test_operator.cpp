@@ -28,31 +28,7 @@ void evaluate(Level& lv, const FlowParams& fp) {
 // Two curved, randomly perturbed blocks: block 0 covers s in [0, ½], block 1 s in [½, 1],
 // joined by a connection on the shared face (both sides), far field elsewhere.
 Grid two_block_grid() {
-  Grid g;
-  const Index3 n{8, 7, 6};
-  g.blocks.push_back(mapped_block(
-      n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "left"));
-  g.blocks.push_back(mapped_block(
-      n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "right"));
-  perturb(g.blocks[0], 0.2, 11);
-  perturb(g.blocks[1], 0.2, 12);
-  for (int b = 0; b < 2; ++b)
-    for (int s = 0; s < 6; ++s)
-      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
-        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "farfield"});
-  g.connections.push_back({0,
-                           1,
-                           whole_face(g.blocks[0], Side::IMax),
-                           whole_face(g.blocks[1], Side::IMin),
-                           {1, 2, 3},
-                           "cut"});
-  g.connections.push_back({1,
-                           0,
-                           whole_face(g.blocks[1], Side::IMin),
-                           whole_face(g.blocks[0], Side::IMax),
-                           {1, 2, 3},
-                           "cut"});
-  return g;
+  return split_pair({8, 7, 6}, curved_map, 0.2, 11);
 }
 
 }  // namespace

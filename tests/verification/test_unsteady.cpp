@@ -21,31 +21,7 @@ namespace {
 // Two perturbed curvilinear blocks, far field everywhere, joined by a connection; 8×8×4 cells
 // each so that two multigrid levels exist.
 Grid two_blocks() {
-  Grid g;
-  const Index3 n{8, 8, 4};
-  g.blocks.push_back(mapped_block(
-      n, [](real s, real t, real u) { return curved_map(0.5 * s, t, u); }, "a"));
-  g.blocks.push_back(mapped_block(
-      n, [](real s, real t, real u) { return curved_map(0.5 + 0.5 * s, t, u); }, "b"));
-  perturb(g.blocks[0], 0.2, 3);
-  perturb(g.blocks[1], 0.2, 4);
-  for (int b = 0; b < 2; ++b)
-    for (int s = 0; s < 6; ++s)
-      if (!(b == 0 && Side(s) == Side::IMax) && !(b == 1 && Side(s) == Side::IMin))
-        g.patches.push_back({b, whole_face(g.blocks[b], Side(s)), BcType::Farfield, "ff"});
-  g.connections.push_back({0,
-                           1,
-                           whole_face(g.blocks[0], Side::IMax),
-                           whole_face(g.blocks[1], Side::IMin),
-                           {1, 2, 3},
-                           "c"});
-  g.connections.push_back({1,
-                           0,
-                           whole_face(g.blocks[1], Side::IMin),
-                           whole_face(g.blocks[0], Side::IMax),
-                           {1, 2, 3},
-                           "c"});
-  return g;
+  return split_pair({8, 8, 4}, curved_map, 0.2, 3);
 }
 
 real max_deviation(Multigrid& mg, const FlowParams& fp) {
