@@ -23,6 +23,16 @@ UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams
   if (!grid_at_) grid_at_ = [this](real t) { return moved_grid(base_, motion_, t); };
   if (motion.omega <= 0) input_error("motion: the reduced frequency must be positive");
   dt_ = 2 * std::numbers::pi / motion.omega / up.steps_per_period;
+  if (up_.method == WallMethod::MovingGrid) {
+    // The grid at t = 0 may be displaced (a plunge h₀ sin(ωt + φ) with φ ≠ 0): start from it, at
+    // rest, with the flow as it is (exact for a translation).
+    current_ = grid_at_(0);
+    std::vector<BlockGeometry> geos;
+    for (std::size_t ib = 0; ib < current_.blocks.size(); ++ib)
+      geos.push_back(compute_geometry(current_.blocks[ib], "moved grid",
+                                      mg_.fine().blocks[ib].geo.active));
+    mg_.set_fine_geometry(std::move(geos), current_);
+  }
   for (const auto& b : mg_.fine().blocks) {
     Wn_.push_back(b.W);
     Vn_.push_back(b.geo.vol);

@@ -204,7 +204,7 @@ TEST(Transpiration, RotationAgainstExactRotation) {
 TEST(DualTime, Bdf2IsSecondOrder) {
   // A plunging airfoil at M = 0.5, α = 2°, h = −h₀ cos ωt: it starts at rest (ḣ(0) = 0) from the
   // steady flow, so the solution is smooth in time from t = 0 (a pitch started at full rate is
-  // not, and shows order reduction). C_L at a quarter period with 16, 32, 64 steps.
+  // not, and shows order reduction). C_L at a quarter period with 8, 16, 32 steps.
   const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
   FlowParams fp;
   fp.inf = freestream(0.5, 2.0, 0, fp.gas);
@@ -213,7 +213,7 @@ TEST(DualTime, Bdf2IsSecondOrder) {
   m.plunge_amp = 0.05;
   m.plunge_phase = -std::numbers::pi / 2;
   std::vector<real> cl;
-  for (int steps : {16, 32, 64}) {
+  for (int steps : {8, 16, 32}) {
     Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
     SteadyParams sp;
     sp.max_cycles = 400;
