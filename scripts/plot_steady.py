@@ -29,6 +29,12 @@ def main(out):
     ax[0].grid(True, which="both", alpha=0.3)
     ax[1].plot(cyc, [float(r["CL"]) for r in hist], label="CL")
     ax[1].plot(cyc, [10 * float(r["CD"]) for r in hist], label="10 CD")
+    # Scale to the values after the start-up transient.
+    late = [float(r[k]) * f for r in hist[len(hist) // 10:] for k, f in (("CL", 1), ("CD", 10))]
+    if late:
+        lo, hi = min(late), max(late)
+        pad = 0.2 * (hi - lo) + 0.02
+        ax[1].set_ylim(lo - pad, hi + pad)
     ax[1].set_xlabel("cycle")
     ax[1].legend()
     ax[1].grid(True, alpha=0.3)
