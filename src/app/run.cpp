@@ -70,17 +70,28 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
         up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
         c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods, up.inner_cycles);
   const int total = up.steps_per_period * up.periods;
-  UnsteadyResult r = solver.run([&](const StepRecord& st, const UnsteadyParams&) {
-    if (quiet) return;
-    if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
-    const real remain = st.seconds / st.step * (total - st.step);
-    fmt::print(
-        "step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
-        "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
-        st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner, st.inner_drop,
-        st.seconds, remain);
-    std::fflush(stdout);
-  });
+  // Snapshots at the phases 0°, 90°, 180°, 270° of the last period (steps_per_period divisible
+  // by 4; otherwise the nearest earlier step).
+  auto snapshot = [&](const StepRecord& st, const Level& fine) {
+    const int into = st.step - (total - up.steps_per_period);
+    if (!c.output.cgns || into <= 0 || (4 * into) % up.steps_per_period >= 4) return;
+    const int phase = (360 * into / up.steps_per_period) % 360;
+    write_solution_cgns(fmt::format("{}/snapshot_phase{:03d}.cgns", out, phase),
+                        solver.current_grid(), fine, fp);
+  };
+  UnsteadyResult r = solver.run(
+      [&](const StepRecord& st, const UnsteadyParams&) {
+        if (quiet) return;
+        if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
+        const real remain = st.seconds / st.step * (total - st.step);
+        fmt::print(
+            "step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
+            "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
+            st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner,
+            st.inner_drop, st.seconds, remain);
+        std::fflush(stdout);
+      },
+      snapshot);
   std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
   for (const auto& st : r.steps)
     h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}\n", st.step,

@@ -62,6 +62,8 @@ class UnsteadySolver {
                  GridAtTime grid_at = nullptr);
 
   real dt() const { return dt_; }
+  // The grid at the last completed step (the moved grid, or the fixed one with transpiration).
+  const Grid& current_grid() const { return current_; }
   // Advances one physical step; returns its record.
   StepRecord step();
   UnsteadyResult run(const StepMonitor& monitor = nullptr, const StepHook& hook = nullptr);
