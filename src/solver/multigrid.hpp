@@ -43,10 +43,10 @@ class Multigrid {
   // A moved fine grid: new geometry and face volume rates ω, agglomerated to every level, and the
   // wall/boundary velocities (q_b·n = ω/|S|) of every patch.
   void set_fine_geometry(std::vector<BlockGeometry> geos, const Grid& moved);
-  // Transpiration: per fine wall face the displaced inward unit normal... given as the displaced
-  // face area vectors S' (inward-oriented as the grid's S) and the body velocity along the normal;
-  // restricted to every level. Empty vectors restore the fixed wall.
-  // `centre` (displaced face centres) replaces the fine wall face centres used for the loads.
+  // Transpiration: per wall patch (grid order) and fine face, the area vector S' of the displaced
+  // face (oriented like the grid's S), the body velocity along its inward normal and the displaced
+  // face centre (used for the loads); restricted to every level. An empty patch entry restores the
+  // fixed wall.
   void set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_area,
                        const std::vector<std::vector<real>>& vbn,
                        const std::vector<std::vector<Vec3>>& centre);
