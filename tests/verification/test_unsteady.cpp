@@ -235,3 +235,21 @@ TEST(DualTime, Bdf2IsSecondOrder) {
   EXPECT_GT(p, 1.7);
   EXPECT_LT(p, 2.5);
 }
+
+TEST(MovingGrid, RotatedGridEqualsRotatedFreeStream) {
+  // A grid rigidly pitched nose up by θ (through the moving-grid motion) and the fixed grid in a
+  // free stream turned by θ are the same discrete problem rotated: with loads in wind axes the
+  // steady solutions agree to the convergence level.
+  const Grid base = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.6, 1.0, 0, fp.gas);
+  PrescribedMotion m;
+  m.omega = std::numbers::pi / 2;
+  m.pitch_amp = 3.0 * std::numbers::pi / 180;
+  const real rotated_grid = steady_cl(moved_grid(base, m, 1.0), fp, nullptr);
+  FlowParams turned = fp;
+  turned.inf = freestream(0.6, 4.0, 0, fp.gas);
+  const real rotated_stream = steady_cl(base, turned, nullptr);
+  EXPECT_NEAR(rotated_grid, rotated_stream, 1e-8);
+  EXPECT_GT(std::abs(rotated_grid - steady_cl(base, fp, nullptr)), 0.1);  // the rotation matters
+}
