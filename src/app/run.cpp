@@ -70,10 +70,11 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
         up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
         c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods, up.inner_cycles);
   const int total = up.steps_per_period * up.periods;
-  // Snapshots at the phases 0°, 90°, 180°, 270° of the last period (steps_per_period divisible
-  // by 4; otherwise the nearest earlier step).
+  // Snapshots at the phases 0°, 90°, 180°, 270° of every period, each overwriting the previous
+  // period's, so the files hold the last period run (steps_per_period divisible by 4; otherwise
+  // the nearest earlier step).
   auto snapshot = [&](const StepRecord& st, const Level& fine) {
-    const int into = st.step - (total - up.steps_per_period);
+    const int into = (st.step - 1) % up.steps_per_period + 1;  // step within its period
     if (!c.output.cgns || into <= 0 || (4 * into) % up.steps_per_period >= 4) return;
     const int phase = (360 * into / up.steps_per_period) % 360;
     write_solution_cgns(fmt::format("{}/snapshot_phase{:03d}.cgns", out, phase),
@@ -115,7 +116,7 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
       worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
   s["unsteady"] = true;
   s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
-  s["periods"] = up.periods;
+  s["periods"] = r.periods;
   s["steps_per_period"] = up.steps_per_period;
   s["dt"] = solver.dt();
   s["reduced_frequency"] = c.motion.reduced_frequency;
@@ -124,9 +125,9 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   s["CM_mean"] = cmm;
   s["CM_amplitude"] = cma;
   s["period_change_CL_over_amplitude"] = cla > 0 ? worst / cla : 0;
-  s["periodic"] = up.periods > 1 && cla > 0 && worst < 0.01 * cla;
+  s["periodic"] = r.periods > 1 && cla > 0 && worst < 0.01 * cla;
   s["unsteady_wall_seconds"] = r.seconds;
-  s["seconds_per_period"] = r.seconds / up.periods;
+  s["seconds_per_period"] = r.seconds / std::max(1, r.periods);
   real inner = 0;
   for (const auto& st : r.steps) inner += st.inner;
   s["mean_inner_cycles"] = inner / r.steps.size();
@@ -134,7 +135,7 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     fmt::print(
         "unsteady: CL = {:.5f} ± {:.5f}, CM = {:.5f} ± {:.5f} over the last period; "
         "period-to-period CL change {:.2f}% of the amplitude; {:.1f} s per period\n",
-        clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / up.periods);
+        clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / std::max(1, r.periods));
   return 0;
 }
 

@@ -132,29 +132,45 @@ StepRecord UnsteadySolver::step() {
 UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& hook) {
   UnsteadyResult res;
   const auto t0 = std::chrono::steady_clock::now();
-  const int total = up_.steps_per_period * up_.periods;
-  const int last_start = total - up_.steps_per_period;
+  const int n = up_.steps_per_period;
   SurfaceHarmonics& h = res.harmonics;
   h.points = wall_surface(mg_.fine(), fp_);  // positions and normals of the mean wall (t = 0)
-  h.mean.assign(h.points.size(), 0);
-  h.re.assign(h.points.size(), 0);
-  h.im.assign(h.points.size(), 0);
-  for (int s = 0; s < total; ++s) {
+  // Fourier sums of the period under way; kept from the last complete period.
+  std::vector<real> mean(h.points.size()), re(h.points.size()), im(h.points.size());
+  for (int s = 0; s < n * up_.periods; ++s) {
     StepRecord rec = step();
     rec.seconds = std::chrono::duration<real>(std::chrono::steady_clock::now() - t0).count();
     res.steps.push_back(rec);
     if (monitor) monitor(rec, up_);
     if (hook) hook(rec, mg_.fine());
-    if (s >= last_start) {
+    {
       // Fourier sums over the last period (steps at t = (s+1)Δt cover one period exactly).
       const std::vector<SurfacePoint> pts = wall_surface(mg_.fine(), fp_);
-      const real N = up_.steps_per_period, ph = motion_.omega * rec.time;
+      const real ph = motion_.omega * rec.time;
       for (std::size_t p = 0; p < pts.size(); ++p) {
-        h.mean[p] += pts[p].cp / N;
-        h.re[p] += 2 * pts[p].cp * std::sin(ph) / N;
-        h.im[p] += 2 * pts[p].cp * std::cos(ph) / N;
+        mean[p] += pts[p].cp / n;
+        re[p] += 2 * pts[p].cp * std::sin(ph) / n;
+        im[p] += 2 * pts[p].cp * std::cos(ph) / n;
       }
     }
+    if ((s + 1) % n != 0) continue;
+    // A period is complete: keep its harmonics, then test the periodicity of CL.
+    res.periods = (s + 1) / n;
+    h.mean.swap(mean);
+    h.re.swap(re);
+    h.im.swap(im);
+    std::fill(mean.begin(), mean.end(), 0.0);
+    std::fill(re.begin(), re.end(), 0.0);
+    std::fill(im.begin(), im.end(), 0.0);
+    if (res.periods < 2) continue;
+    real lo = 1e300, hi = -1e300, change = 0;
+    for (int k = s + 1 - n; k <= s; ++k) {
+      lo = std::min(lo, res.steps[k].forces.CL);
+      hi = std::max(hi, res.steps[k].forces.CL);
+      change = std::max(change, std::abs(res.steps[k].forces.CL - res.steps[k - n].forces.CL));
+    }
+    res.periodic = hi > lo && change < up_.periodic_tol * 0.5 * (hi - lo);
+    if (res.periodic) break;
   }
   res.seconds = std::chrono::duration<real>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -18,7 +18,8 @@ enum class WallMethod { MovingGrid, Transpiration };
 struct UnsteadyParams {
   WallMethod method = WallMethod::MovingGrid;
   int steps_per_period = 32;
-  int periods = 3;
+  int periods = 3;          // the most periods to run
+  real periodic_tol = 0;    // stop once max|CL(t) − CL(t − T)| over a period < tol × CL amplitude
   int inner_cycles = 40;    // cap on pseudo-time cycles per physical step
   real inner_drop = 3;      // stop the inner iterations after this many orders ...
   real force_tol = 1e-6;    // ... or when |ΔCL| and |ΔCM| between inner cycles fall below this
@@ -43,6 +44,8 @@ struct SurfaceHarmonics {
 
 struct UnsteadyResult {
   std::vector<StepRecord> steps;
+  int periods = 0;          // periods run
+  bool periodic = false;    // the periodicity criterion was met
   SurfaceHarmonics harmonics;
   real seconds = 0;
 };
