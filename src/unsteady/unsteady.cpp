@@ -29,8 +29,8 @@ UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams
     current_ = grid_at_(0);
     std::vector<BlockGeometry> geos;
     for (std::size_t ib = 0; ib < current_.blocks.size(); ++ib)
-      geos.push_back(compute_geometry(current_.blocks[ib], "moved grid",
-                                      mg_.fine().blocks[ib].geo.active));
+      geos.push_back(
+          compute_geometry(current_.blocks[ib], "moved grid", mg_.fine().blocks[ib].geo.active));
     mg_.set_fine_geometry(std::move(geos), current_);
   }
   for (const auto& b : mg_.fine().blocks) {
@@ -156,9 +156,9 @@ UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& h
     if ((s + 1) % n != 0) continue;
     // A period is complete: keep its harmonics, then test the periodicity of CL.
     res.periods = (s + 1) / n;
-    h.mean.swap(mean);
-    h.re.swap(re);
-    h.im.swap(im);
+    h.mean = mean;
+    h.re = re;
+    h.im = im;
     std::fill(mean.begin(), mean.end(), 0.0);
     std::fill(re.begin(), re.end(), 0.0);
     std::fill(im.begin(), im.end(), 0.0);

@@ -253,3 +253,36 @@ TEST(MovingGrid, RotatedGridEqualsRotatedFreeStream) {
   EXPECT_NEAR(rotated_grid, rotated_stream, 1e-8);
   EXPECT_GT(std::abs(rotated_grid - steady_cl(base, fp, nullptr)), 0.1);  // the rotation matters
 }
+
+TEST(DualTime, RunStopsWhenPeriodicAndKeepsLastPeriod) {
+  const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.5, 0.0, 0, fp.gas);
+  Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
+  SteadyParams sp;
+  sp.max_cycles = 200;
+  sp.residual_drop = 8;
+  run_steady(
+      mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+  PrescribedMotion m;
+  m.omega = 2 * 0.1 * 0.5;
+  m.pitch_amp = 1.0 * std::numbers::pi / 180;
+  UnsteadyParams up;
+  up.steps_per_period = 16;
+  up.periods = 12;
+  up.periodic_tol = 0.05;
+  up.inner_cycles = 20;
+  UnsteadySolver s(mg, g, fp, ReferenceValues{}, m, up);
+  const UnsteadyResult r = s.run();
+  EXPECT_TRUE(r.periodic);
+  EXPECT_GE(r.periods, 2);
+  EXPECT_LT(r.periods, 12);
+  EXPECT_EQ(int(r.steps.size()), r.periods * up.steps_per_period);
+  ASSERT_EQ(r.harmonics.mean.size(), r.harmonics.points.size());
+  ASSERT_EQ(r.harmonics.re.size(), r.harmonics.points.size());
+  // The in-phase harmonic of a symmetric section pitching about α = 0 is antisymmetric: upper and
+  // lower surface have opposite signs at the same x (mirror faces).
+  const std::size_t n = r.harmonics.points.size();
+  EXPECT_NEAR(r.harmonics.re[n / 4], -r.harmonics.re[n - 1 - n / 4], 1e-3);
+  EXPECT_GT(std::abs(r.harmonics.re[n / 4]), 1e-3);
+}
