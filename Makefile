@@ -41,8 +41,15 @@ demo: build
 	./$(BUILD)/stillgrid run cases/naca0012_steady --output results/naca0012_steady
 	$(PYTHON) scripts/plot_steady.py results/naca0012_steady
 
+# The long runs behind docs/validation.md (about 15 minutes on 2 cores).
 validate: build
-	cd $(BUILD) && ctest -L validation --output-on-failure
+	cd $(BUILD) && ctest -L validation --output-on-failure --no-tests=ignore
+	python3 scripts/grid_study.py --grids 96x24,192x48,384x96,768x192 --rerun
+	./$(BUILD)/stillgrid run cases/naca0012_ct5 -q --output results/ct5p_moving-grid
+	./$(BUILD)/stillgrid run cases/naca0012_ct5 -q --set wall.method=transpiration \
+	  --output results/ct5p_transpiration
+	$(PYTHON) scripts/compare_methods.py results/ct5p_moving-grid results/ct5p_transpiration \
+	  --labels moving-grid,transpiration --out results/ct5p_compare
 
 bench: build
 	./$(BUILD)/stillgrid bench --json results/bench.json
