@@ -41,7 +41,7 @@ demo: build
 	./$(BUILD)/stillgrid run cases/naca0012_steady --output results/naca0012_steady
 	$(PYTHON) scripts/plot_steady.py results/naca0012_steady
 
-# The long runs behind docs/validation.md (about 15 minutes on 2 cores).
+# The long runs behind docs/validation.md (about half an hour on 2 cores).
 validate: build
 	cd $(BUILD) && ctest -L validation --output-on-failure --no-tests=ignore
 	python3 scripts/grid_study.py --grids 96x24,192x48,384x96,768x192 --rerun
