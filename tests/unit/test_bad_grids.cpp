@@ -14,6 +14,7 @@
 #include <iterator>
 #include <limits>
 
+#include "../support/scratch.hpp"
 #include "core/error.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
@@ -27,18 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The message of the InputError that f throws (printed, so that the test log shows every message
-// checked here), or a marker that none was thrown.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    std::printf("  message: %s\n", e.what());
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::error_of;
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -71,16 +61,8 @@ void put_f64(std::string& s, double v) {
   for (int k = 0; k < 8; ++k) s.push_back(char(u >> (8 * k)));
 }
 
-class BadGrids : public ::testing::Test {
+class BadGrids : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("sg_bad_grids_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   void write(const std::string& name, const std::string& bytes) const {
     std::ofstream(path(name), std::ios::binary) << bytes;
   }
@@ -93,7 +75,6 @@ class BadGrids : public ::testing::Test {
     write("case.toml", "[grid]\ntype = \"plot3d\"\nfile = \"" + grid + "\"\n" + bcs);
     return error_of([&] { make_case_grid(load_case(dir_.string())); });
   }
-  fs::path dir_;
 };
 
 // Far field on every outer face of two_boxes(); the faces at x = 2 are left to the connection.

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/scratch.hpp"
 #include "core/error.hpp"
 #include "gridio/cgns_io.hpp"
 
@@ -17,17 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Cgns : public ::testing::Test {
+class Cgns : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("sg_cgns_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 Vec3 lattice_point(Index3 g) {

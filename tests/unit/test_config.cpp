@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../support/scratch.hpp"
 #include "core/error.hpp"
 #include "io/config.hpp"
 
@@ -15,18 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The message of the InputError that f throws (printed, so that the test log shows every message
-// checked here), or a marker that none was thrown.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    std::printf("  message: %s\n", e.what());
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using testing::error_of;
 
 std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { parse_case(text, "case.toml", overrides); });
@@ -217,17 +207,7 @@ TEST(Config, GridBcEntries) {
   EXPECT_EQ(msg, "case.toml: grid.bc must be an array of tables [[grid.bc]]");
 }
 
-class CaseFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("sg_config_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class CaseFiles : public testing::ScratchDirTest {};
 
 TEST_F(CaseFiles, MissingCaseFile) {
   const std::string none = (dir_ / "none").string();

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "../support/scratch.hpp"
 #include "core/error.hpp"
 #include "gridio/plot3d.hpp"
 
@@ -20,17 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // A per-test scratch directory, removed afterwards (tests may run in parallel).
-class Plot3d : public ::testing::Test {
+class Plot3d : public testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           fmt::format("sg_plot3d_{}_{}",
-                       ::testing::UnitTest::GetInstance()->current_test_info()->name(), getpid());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
 };
 
 // Two blocks of different shapes with coordinates that have no short decimal form.
