@@ -4,8 +4,13 @@
 
 namespace sg {
 
-Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref) {
-  Forces f;
+namespace {
+
+// Calls f(S, p, centre, patch) for every wall face: S the face area vector into the fluid (the
+// grid face, or on a transpiration wall the displaced normal on the mean face area,
+// docs/theory.md §7), p the first interior cell's pressure.
+template <class F>
+void each_wall_face(const Level& lv, F&& f) {
   for (const auto& bf : lv.boundaries) {
     if (bf.type != BcType::Wall) continue;
     const FlowBlock& b = lv.blocks[bf.view.block];
@@ -13,16 +18,23 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
     const int d = side_dir(v.side);
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
-        // Into the fluid: the grid face, or on a transpiration wall the displaced normal on the
-        // mean face area (docs/theory.md).
         const int fi = l + v.nl * m;
         const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
                                          : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
-        const Vec3 dF = -(b.p[v.interior(l, m, 1)] - fp.inf.p) * S;
-        f.force += dF;
-        f.moment += cross(bf.centre[fi] - ref.moment_point, dF);
+        f(S, b.p[v.interior(l, m, 1)], bf.centre[fi], bf.name);
       }
   }
+}
+
+}  // namespace
+
+Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref) {
+  Forces f;
+  each_wall_face(lv, [&](Vec3 S, real p, Vec3 x, const std::string&) {
+    const Vec3 dF = -(p - fp.inf.p) * S;
+    f.force += dF;
+    f.moment += cross(x - ref.moment_point, dF);
+  });
   const real q = 0.5 * fp.inf.rho * dot(fp.inf.q, fp.inf.q);
   const Vec3 e = (1 / norm(fp.inf.q)) * fp.inf.q;                     // drag direction
   const Vec3 lift = (1 / std::hypot(e.x, e.y)) * Vec3{-e.y, e.x, 0};  // normal to it in x–y
@@ -35,19 +47,9 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
 
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   std::vector<SurfacePoint> pts;
-  for (const auto& bf : lv.boundaries) {
-    if (bf.type != BcType::Wall) continue;
-    const FlowBlock& b = lv.blocks[bf.view.block];
-    const FaceView& v = bf.view;
-    const int d = side_dir(v.side);
-    for (int m = 0; m < v.nm; ++m)
-      for (int l = 0; l < v.nl; ++l) {
-        const Vec3 S =
-            bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m)) : bf.normal[l + v.nl * m];
-        pts.push_back({bf.centre[l + v.nl * m], (1 / norm(S)) * S,
-                       pressure_coefficient(b.p[v.interior(l, m, 1)], fp.inf), bf.name});
-      }
-  }
+  each_wall_face(lv, [&](Vec3 S, real p, Vec3 x, const std::string& name) {
+    pts.push_back({x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf), name});
+  });
   return pts;
 }
 
