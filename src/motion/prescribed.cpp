@@ -1,5 +1,7 @@
 #include "motion/prescribed.hpp"
 
+#include "motion/surface_motion.hpp"
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -46,6 +48,11 @@ Vec3 PrescribedMotion::velocity(Vec3 x0, real t) const {
   if (!rigid())
     v += (mode_amp * omega * std::cos(omega * t + mode_phase)) * mode_shape(mode, x0, pivot);
   return v;
+}
+
+SurfaceMotion motion_at(const PrescribedMotion& m, real t) {
+  return {[m, t](Vec3 x0) { return m.displacement(x0, t); },
+          [m, t](Vec3 x0) { return m.velocity(x0, t); }, m.rigid()};
 }
 
 }  // namespace sg

@@ -20,7 +20,7 @@ bool on_wall(const Grid& g, int ib, int i, int k) {
   return false;
 }
 
-void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, Block& out) {
+void deform_block(const Grid& base, int ib, const SurfaceMotion& m, Block& out) {
   const Block& b = base.blocks[ib];
   const Index3 n = b.node_dims();
   for (int k = 0; k < n.k; ++k) {
@@ -30,7 +30,7 @@ void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, B
     for (int i = 0; i < n.i; ++i) wall[i] = on_wall(base, ib, i, k);
     for (int i = 0; i < n.i; ++i) {
       if (wall[i]) {
-        foot[i] = m.displacement(b.node(i, 0, k), t);
+        foot[i] = m.displacement(b.node(i, 0, k));
         continue;
       }
       // Nearest wall foot along i (searching both ways), faded with the arc length along the cut.
@@ -49,7 +49,7 @@ void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, B
         total += len;
         if ((step > 0 && a < i) || (step < 0 && a > i)) along += len;
       }
-      foot[i] = blend(total > 0 ? along / total : 1) * m.displacement(b.node(best, 0, k), t);
+      foot[i] = blend(total > 0 ? along / total : 1) * m.displacement(b.node(best, 0, k));
     }
     for (int i = 0; i < n.i; ++i) {
       real total = 0;
@@ -65,21 +65,21 @@ void deform_block(const Grid& base, int ib, const PrescribedMotion& m, real t, B
 
 }  // namespace
 
-Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t) {
+Grid moved_grid(const Grid& base, const SurfaceMotion& m) {
   Grid g = base;
   for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
     Block& b = g.blocks[ib];
-    if (m.rigid()) {
+    if (m.rigid) {
       for (std::size_t n = 0; n < b.nodes.size(); ++n)
-        b.nodes[n] = m.position(base.blocks[ib].nodes[n], t);
+        b.nodes[n] = m.position(base.blocks[ib].nodes[n]);
     } else {
-      deform_block(base, int(ib), m, t, b);
+      deform_block(base, int(ib), m, b);
     }
   }
   return g;
 }
 
-WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real t) {
+WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
   WallArrays w;
   w.area.resize(base.patches.size());
   w.vbn.resize(base.patches.size());
@@ -109,8 +109,8 @@ WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real 
           local[t1] = c & 1;
           local[t2] = c >> 1;
           const Vec3 x0 = b.node(q.i, q.j, q.k);
-          moved.node(local.i, local.j, local.k) = m.position(x0, t);
-          vel += 0.25 * m.velocity(x0, t);
+          moved.node(local.i, local.j, local.k) = m.position(x0);
+          vel += 0.25 * m.velocity(x0);
           xc += 0.25 * moved.node(local.i, local.j, local.k);
         }
         w.centre[p].push_back(xc);

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "mesh/grid.hpp"
-#include "motion/prescribed.hpp"
+#include "motion/surface_motion.hpp"
 
 namespace sg {
 
@@ -14,7 +14,10 @@ namespace sg {
 // x = x0 + w(s) d_foot, w(s) = 1 − 3s² + 2s³ of the arc-length fraction s along the line, so the
 // far field stays fixed; feet on a cut take the displacement of the nearest wall foot along i,
 // faded out the same way towards the end of the cut (both sides of a cut move alike).
-Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t);
+Grid moved_grid(const Grid& base, const SurfaceMotion& m);
+inline Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t) {
+  return moved_grid(base, motion_at(m, t));
+}
 
 struct WallArrays {
   std::vector<std::vector<Vec3>> area;    // per patch (grid order): displaced S' per face, or empty
@@ -25,6 +28,9 @@ struct WallArrays {
 // Transpiration data at time t for every Wall patch: S' from the displaced face nodes (the same
 // face formula as the grid's metrics, so zero motion gives the grid's own S bit for bit), and the
 // velocity of the material face centre along the displaced inward normal.
-WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real t);
+WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m);
+inline WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real t) {
+  return transpiration_wall(base, motion_at(m, t));
+}
 
 }  // namespace sg

@@ -1,6 +1,7 @@
 #include "solver/forces.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace sg {
 
@@ -43,6 +44,20 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
   f.CY = f.force.z / (q * ref.area);
   f.CM = -f.moment.z / (q * ref.area * ref.length);
   return f;
+}
+
+std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
+                                     const std::vector<std::vector<Vec3>>& phi) {
+  std::vector<real> Q(phi.size(), 0.0);
+  std::size_t f = 0;
+  each_wall_face(lv, [&](Vec3 S, real p, Vec3, const std::string&) {
+    const Vec3 dF = -(p - fp.inf.p) * S;
+    for (std::size_t i = 0; i < phi.size(); ++i) Q[i] += dot(dF, phi[i][f]);
+    ++f;
+  });
+  for (const auto& p : phi)
+    if (p.size() != f) throw std::logic_error("generalised_forces: φ does not cover the wall");
+  return Q;
 }
 
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {

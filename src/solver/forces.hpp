@@ -21,6 +21,12 @@ struct Forces {
 
 Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref);
 
+// Generalised forces Q_i = −Σ_f (p − p∞) S_f·φ_i(f) (S_f as in integrate_forces, so Q_i is the
+// virtual work of the pressure force on the wall for the displacement field φ_i) for surface
+// vector fields given per wall face, φ[i][f], f in the order of wall_surface.
+std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
+                                     const std::vector<std::vector<Vec3>>& phi);
+
 struct SurfacePoint {
   Vec3 x;       // face centre
   Vec3 normal;  // unit normal into the fluid

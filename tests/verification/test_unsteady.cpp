@@ -286,3 +286,32 @@ TEST(DualTime, RunStopsWhenPeriodicAndKeepsLastPeriod) {
   EXPECT_NEAR(r.harmonics.re[n / 4], -r.harmonics.re[n - 1 - n / 4], 1e-3);
   EXPECT_GT(std::abs(r.harmonics.re[n / 4]), 1e-3);
 }
+
+TEST(Loads, GeneralisedForcesOfRigidFieldsAreForceAndMoment) {
+  // For φ = ŷ the generalised force is the y force; for the rotation φ = ẑ × (x − x_ref) it is
+  // the moment about z: the same faces, pressures and normals as integrate_forces, here on a
+  // transpiration wall with a displaced normal.
+  const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.7, 1.5, 0, fp.gas);
+  Multigrid mg(g, "c", fp, RkParams{}, {3, 2});
+  PrescribedMotion m;
+  m.omega = 0.3;
+  m.pitch_amp = 0.05;
+  const WallArrays w = transpiration_wall(g, m, 2.0);
+  mg.set_wall_motion(w.area, w.vbn, w.centre);
+  for (int c = 0; c < 20; ++c) mg.cycle();
+  fill_ghosts(mg.fine(), fp);
+  const ReferenceValues ref;
+  const Forces f = integrate_forces(mg.fine(), fp, ref);
+  const std::vector<SurfacePoint> pts = wall_surface(mg.fine(), fp);
+  std::vector<std::vector<Vec3>> phi(2);
+  for (const auto& p : pts) {
+    phi[0].push_back({0, 1, 0});
+    phi[1].push_back(cross({0, 0, 1}, p.x - ref.moment_point));
+  }
+  const std::vector<real> Q = generalised_forces(mg.fine(), fp, phi);
+  EXPECT_NEAR(Q[0], f.force.y, 1e-13);
+  EXPECT_NEAR(Q[1], f.moment.z, 1e-13);
+  EXPECT_GT(std::abs(f.force.y), 1e-3);
+}
