@@ -70,8 +70,10 @@ sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})
 target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR})
 sg_layer(sg_solver DIRS flow numerics bc solver DEPS sg_mesh)
 sg_layer(sg_motion DIRS motion DEPS sg_mesh)
+sg_layer(sg_structure DIRS structure DEPS sg_gridgen Eigen3::Eigen)
 sg_layer(sg_unsteady DIRS unsteady DEPS sg_solver sg_motion)
-sg_layer(sg_io DIRS io DEPS sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
+sg_layer(sg_coupling DIRS coupling DEPS sg_unsteady sg_structure)
+sg_layer(sg_io DIRS io DEPS sg_coupling sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
 sg_layer(sg_app DIRS app DEPS sg_io CLI11::CLI11 benchmark::benchmark)
 

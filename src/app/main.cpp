@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   run->add_option("case", ro.case_path, "case directory or file")->required();
   run->add_option("--set", ro.overrides, "override a case key: section.key=value (repeatable)");
   run->add_option("--output,-o", ro.output, "output directory (default results/<case>)");
+  run->add_option("--restart", ro.restart,
+                  "continue the run whose output directory this is, from its checkpoint.bin");
   run->add_flag("--quiet,-q", ro.quiet, "no monitor output");
+  ro.program = argc > 0 ? argv[0] : "stillgrid";
 
   sg::app::BenchOptions bo;
   auto* bench = app.add_subcommand(

@@ -1,13 +1,18 @@
 #include "app/run.hpp"
 
 #include <fmt/format.h>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "core/error.hpp"
 #include "io/case_setup.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
 #include "solver/multigrid.hpp"
@@ -23,10 +28,11 @@ class Monitor {
   Monitor(int every, bool quiet) : every_(every), quiet_(quiet) {}
   void operator()(const CycleRecord& r, const SteadyParams& sp) {
     if (quiet_) return;
-    if (r.cycle == 1)
+    if (!header_)
       fmt::print("{:>7} {:>12} {:>7} {:>12} {:>12} {:>12} {:>9} {:>9}\n", "cycle", "residual",
                  "orders", "CL", "CD", "CM", "elapsed", "remain");
-    if (r.cycle % every_ != 0 && r.cycle != 1 && r.drop < sp.residual_drop) return;
+    if (r.cycle % every_ != 0 && header_ && r.drop < sp.residual_drop) return;
+    header_ = true;
     const real per_cycle = r.seconds / r.cycle;
     real remain = per_cycle * (sp.max_cycles - r.cycle);
     if (r.drop > 0.5) remain = std::min(remain, r.seconds * (sp.residual_drop - r.drop) / r.drop);
@@ -39,7 +45,63 @@ class Monitor {
  private:
   int every_;
   bool quiet_;
+  bool header_ = false;  // printed with the first line, and that line always printed
 };
+
+// Clean stop: SIGINT and SIGTERM set a flag that the loops check between cycles and steps. With
+// SA_RESETHAND a second signal acts as usual (ends the process at once).
+std::atomic<int> g_stop_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal.store(sig);
+}
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    Action sa{};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  static int signal() { return g_stop_signal.load(); }
+
+ private:
+  using Action = struct sigaction;
+  Action old_int_{}, old_term_{};
+};
+
+const char* signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal";
+}
+
+// An argument as the shell reads it back: single-quoted unless it is plain.
+std::string shell_quote(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-+=.,/:@%") == std::string::npos)
+    return a;
+  std::string q = "'";
+  for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// The command that continues the run in `dir`.
+std::string resume_command(const RunOptions& o, const std::string& dir) {
+  std::string cmd = shell_quote(o.program) + " run " + shell_quote(o.case_path);
+  for (const auto& ov : o.overrides) cmd += " --set " + shell_quote(ov);
+  if (o.quiet) cmd += " -q";
+  return cmd + " --restart " + shell_quote(dir);
+}
 
 }  // namespace
 
@@ -47,6 +109,8 @@ namespace {
 
 // Mean and amplitude (half the peak-to-peak) of a series over its last `n` entries.
 std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n, real Forces::*coef) {
+  n = std::min(n, int(st.size()));  // a run stopped within its first period
+  if (n == 0) return {0, 0};
   real lo = 1e300, hi = -1e300, sum = 0;
   for (std::size_t k = st.size() - n; k < st.size(); ++k) {
     const real v = st[k].forces.*coef;
@@ -57,12 +121,25 @@ std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n, r
   return {sum / n, 0.5 * (hi - lo)};
 }
 
+std::string unsteady_history(const std::vector<StepRecord>& steps) {
+  std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
+  for (const auto& st : steps)
+    h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}\n", st.step,
+                     st.time, st.alpha_deg, st.plunge, st.forces.CL, st.forces.CD, st.forces.CM,
+                     st.inner, st.inner_drop, st.seconds);
+  return h;
+}
+
+// The unsteady stage, from the steady flow or from `resume`; `save` writes a checkpoint. Returns
+// 0, or 128 + the signal that stopped it.
 int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
                  const ReferenceValues& ref, Multigrid& mg, const std::string& out, bool quiet,
-                 nlohmann::json& s) {
+                 const UnsteadyState* resume,
+                 const std::function<void(const UnsteadySolver&)>& save, nlohmann::json& s) {
   const PrescribedMotion motion = make_motion(c, fp);
   const UnsteadyParams& up = c.time.params;
   UnsteadySolver solver(mg, grid, fp, ref, motion, up);
+  if (resume) solver.restore_state(*resume);
   if (!quiet)
     fmt::print(
         "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
@@ -80,28 +157,45 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     write_solution_cgns(fmt::format("{}/snapshot_phase{:03d}.cgns", out, phase),
                         solver.current_grid(), fine, fp);
   };
-  UnsteadyResult r = solver.run(
-      [&](const StepRecord& st, const UnsteadyParams&) {
-        if (quiet) return;
-        if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
-        const real remain = st.seconds / st.step * (total - st.step);
-        fmt::print(
-            "step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
-            "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
-            st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner,
-            st.inner_drop, st.seconds, remain);
-        std::fflush(stdout);
-      },
-      snapshot);
-  std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
-  for (const auto& st : r.steps)
-    h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}\n", st.step,
-                     st.time, st.alpha_deg, st.plunge, st.forces.CL, st.forces.CD, st.forces.CM,
-                     st.inner, st.inner_drop, st.seconds);
-  write_file_atomic(out + "/history.csv", h);
+  int since = 0;  // multigrid cycles since the last checkpoint
+  int stopped = 0;
+  UnsteadyResult r;
+  try {
+    r = solver.run(
+        [&](const StepRecord& st, const UnsteadyParams&) {
+          if (quiet) return;
+          if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
+          const real remain = st.seconds / st.step * (total - st.step);
+          fmt::print(
+              "step {:>5}/{} t = {:8.4f} alpha = {:7.3f} CL = {:9.5f} CM = {:9.5f} inner {:>3} "
+              "({:.1f} orders) {:6.1f}s, {:6.1f}s left\n",
+              st.step, total, st.time, st.alpha_deg, st.forces.CL, st.forces.CM, st.inner,
+              st.inner_drop, st.seconds, remain);
+          std::fflush(stdout);
+        },
+        snapshot,
+        [&](const StepRecord& st) {
+          since += st.inner;
+          if (const int sig = StopSignals::signal()) {
+            stopped = sig;
+            return false;
+          }
+          if (c.output.checkpoint_every > 0 && since >= c.output.checkpoint_every) {
+            save(solver);
+            since = 0;
+          }
+          return true;
+        });
+  } catch (const DivergenceError&) {
+    // The steps before the one that diverged; the last good checkpoint stays as it is.
+    write_file_atomic(out + "/history.csv", unsteady_history(solver.save_state().steps));
+    throw;
+  }
+  save(solver);  // the end of the stage, or where it stopped
+  write_file_atomic(out + "/history.csv", unsteady_history(r.steps));
   const SurfaceHarmonics& hm = r.harmonics;
   std::string cp = "x,y,z,nx,ny,Cp_mean,Cp_re,Cp_im\n";
-  for (std::size_t p = 0; p < hm.points.size(); ++p)
+  for (std::size_t p = 0; p < hm.points.size() && p < hm.mean.size(); ++p)
     cp += fmt::format("{:.8f},{:.8f},{:.8f},{:.6f},{:.6f},{:.8f},{:.8f},{:.8f}\n", hm.points[p].x.x,
                       hm.points[p].x.y, hm.points[p].x.z, hm.points[p].normal.x,
                       hm.points[p].normal.y, hm.mean[p], hm.re[p], hm.im[p]);
@@ -111,12 +205,13 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   const auto [cmm, cma] = mean_amplitude(r.steps, n, &Forces::CM);
   // Periodicity: change of CL over one period, relative to the CL amplitude.
   real worst = 0;
-  for (int k = int(r.steps.size()) - n; k < int(r.steps.size()); ++k)
+  for (int k = std::max(0, int(r.steps.size()) - n); k < int(r.steps.size()); ++k)
     if (k - n >= 0)
       worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
   s["unsteady"] = true;
   s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
   s["periods"] = r.periods;
+  s["steps"] = r.steps.size();
   s["steps_per_period"] = up.steps_per_period;
   s["dt"] = solver.dt();
   s["reduced_frequency"] = c.motion.reduced_frequency;
@@ -130,20 +225,37 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   s["seconds_per_period"] = r.seconds / std::max(1, r.periods);
   real inner = 0;
   for (const auto& st : r.steps) inner += st.inner;
-  s["mean_inner_cycles"] = inner / r.steps.size();
+  s["mean_inner_cycles"] = inner / std::max<std::size_t>(1, r.steps.size());
   if (!quiet)
     fmt::print(
         "unsteady: CL = {:.5f} ± {:.5f}, CM = {:.5f} ± {:.5f} over the last period; "
         "period-to-period CL change {:.2f}% of the amplitude; {:.1f} s per period\n",
         clm, cla, cmm, cma, cla > 0 ? 100 * worst / cla : 0.0, r.seconds / std::max(1, r.periods));
-  return 0;
+  return stopped ? 128 + stopped : 0;
 }
 
 }  // namespace
 
 int run_case(const RunOptions& o) {
+  namespace fs = std::filesystem;
+  StopSignals signals;  // from the start: a signal while the grid is built stops after cycle 1
   const CaseConfig c = load_case(o.case_path, o.overrides);
-  const std::string out = o.output.empty() ? "results/" + c.name : o.output;
+  const bool restart = !o.restart.empty();
+  if (restart && !o.output.empty() &&
+      fs::weakly_canonical(o.output) != fs::weakly_canonical(o.restart))
+    input_error(
+        "--restart {} with --output {}: a restart writes into the directory it continues; leave "
+        "out --output",
+        o.restart, o.output);
+  const std::string out = restart ? o.restart : o.output.empty() ? "results/" + c.name : o.output;
+  const std::string ckpath = out + "/checkpoint.bin";
+  std::optional<Checkpoint> ck;
+  if (restart) {
+    if (!fs::is_directory(out))
+      input_error(
+          "{}: --restart expects the output directory of an earlier run (no such directory)", out);
+    ck = read_checkpoint(ckpath);  // before the grid is built: a bad checkpoint fails at once
+  }
   prepare_output_dir(out);
   std::string source;
   const Grid grid = make_case_grid(c, &source);
@@ -159,18 +271,73 @@ int run_case(const RunOptions& o) {
         c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
         par::threads());
 
+  const std::string settings = restart_settings(c);
+  const std::uint64_t grid_hash = grid_fingerprint(grid);
+  std::string saved;  // what the last checkpoint holds ("cycle 40", "step 7")
+  if (ck) {
+    check_checkpoint(*ck, ckpath, settings, grid_hash, mg.fine());
+    for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib) mg.fine().blocks[ib].W = ck->W[ib];
+    mg.set_circulation(ck->circulation);
+    saved = ck->unsteady ? fmt::format("physical step {}", ck->state.step)
+                         : fmt::format("steady cycle {}", ck->steady.cycles);
+    std::error_code ec;
+    fs::remove(out + "/summary.json", ec);  // its presence marks a finished or stopped run
+    if (!o.quiet) fmt::print("stillgrid: restarting from {} after {}\n", ckpath, saved);
+  }
+  const std::string steady_csv = out + (c.time.enabled ? "/steady_history.csv" : "/history.csv");
+  // A checkpoint of the run so far, and the history file up to it.
+  auto save = [&](const SteadyResult& sr, const UnsteadySolver* us) {
+    Checkpoint k;
+    k.settings = settings;
+    k.grid_hash = grid_hash;
+    for (const auto& b : mg.fine().blocks) {
+      k.cells.push_back(b.lay().n);
+      k.W.push_back(b.W);
+    }
+    k.circulation = mg.circulation();
+    k.steady = sr;
+    if (us) {
+      k.unsteady = true;
+      k.state = us->save_state();
+    }
+    write_checkpoint(ckpath, k);
+    if (us) {
+      write_file_atomic(out + "/history.csv", unsteady_history(k.state.steps));
+      saved = fmt::format("physical step {}", k.state.step);
+    } else {
+      write_history_csv(steady_csv, sr.history);
+      saved = fmt::format("steady cycle {}", sr.cycles);
+    }
+  };
+
   Monitor monitor(c.output.monitor_every, o.quiet);
-  SteadyResult res;
+  SteadyResult res = ck ? ck->steady : SteadyResult{};
   std::string failure;
-  int code = 0;
-  try {
-    res = run_steady(
-        mg.fine(), fp, ref, c.steady, [&] { return mg.cycle(); },
-        [&](const CycleRecord& r, const SteadyParams& sp) { monitor(r, sp); });
-    code = res.converged ? 0 : 2;
-  } catch (const DivergenceError& e) {
-    failure = e.what();
-    code = 3;
+  int code = 0, stopped = 0;
+  if (ck && ck->unsteady) {
+    code = res.converged ? 0 : 2;  // the steady stage is complete
+  } else {
+    try {
+      run_steady(
+          res, mg.fine(), fp, ref, c.steady, [&] { return mg.cycle(); },
+          [&](const CycleRecord& r, const SteadyParams& sp) { monitor(r, sp); },
+          [&](const SteadyResult& r) {
+            if (const int sig = StopSignals::signal()) {
+              stopped = sig;
+              return false;
+            }
+            if (c.output.checkpoint_every > 0 && r.cycles % c.output.checkpoint_every == 0)
+              save(r, nullptr);
+            return true;
+          });
+      save(res, nullptr);  // the end of the stage, or where it stopped
+      code = res.converged ? 0 : 2;
+      // A signal during the last steady cycle stops the run before the unsteady stage.
+      if (!stopped && c.time.enabled) stopped = StopSignals::signal();
+    } catch (const DivergenceError& e) {
+      failure = e.what();
+      code = 3;
+    }
   }
   const Forces f = res.history.empty() ? Forces{} : res.history.back().forces;
   nlohmann::json s;
@@ -189,29 +356,50 @@ int run_case(const RunOptions& o) {
   s["multigrid_levels"] = mg.levels();
   s["memory_bytes_per_cell"] = mg.memory_bytes() / double(grid.cell_count());
   if (!failure.empty()) s["failure"] = failure;
-  write_history_csv(out + (c.time.enabled ? "/steady_history.csv" : "/history.csv"), res.history);
-  if (code != 3 && c.time.enabled) {
+  write_history_csv(steady_csv, res.history);
+  if (code != 3 && !stopped && c.time.enabled) {
     try {
-      code = run_unsteady(c, grid, fp, ref, mg, out, o.quiet, s);
+      code = run_unsteady(
+          c, grid, fp, ref, mg, out, o.quiet, ck && ck->unsteady ? &ck->state : nullptr,
+          [&](const UnsteadySolver& us) { save(res, &us); }, s);
+      if (code > 128) stopped = code - 128;
     } catch (const DivergenceError& e) {
       failure = e.what();
       s["failure"] = failure;
       code = 3;
     }
   }
+  ck.reset();
   if (code != 3) {
     write_surface_csv(out + "/surface.csv", wall_surface(mg.fine(), fp));
     if (c.output.cgns) write_solution_cgns(out + "/solution.cgns", grid, mg.fine(), fp);
   }
-  write_json(out + "/summary.json", s);  // last: its presence marks a finished run
-  if (!o.quiet) {
-    if (code == 3) fmt::print(stderr, "stillgrid: {}\n", failure);
+  if (code == 3) {
+    s["converged"] = false;
+    s["stopped"] = "diverged";
+  } else if (stopped) {
+    code = 128 + stopped;
+    s["converged"] = false;
+    s["stopped"] = signal_name(stopped);
+  }
+  if (!saved.empty()) s["checkpoint"] = saved;
+  write_json(out + "/summary.json", s);  // last: its presence marks a finished or stopped run
+  if (code == 3) {
+    fmt::print(stderr, "stillgrid: {}\n", failure);
+    if (!saved.empty())
+      fmt::print(stderr, "stillgrid: the last good checkpoint, {} after {}, is kept\n", ckpath,
+                 saved);
+  } else if (stopped) {
+    fmt::print(stderr, "stillgrid: stopped by {} after {}; checkpoint {}\n", signal_name(stopped),
+               saved, ckpath);
+    fmt::print(stderr, "stillgrid: resume with: {}\n", resume_command(o, out));
+  }
+  if (!o.quiet)
     fmt::print(
         "{}: CL = {:.6f}, CD = {:.6f}, CM = {:.6f} after {} cycles ({:.2f} orders, "
         "{:.1f} s); results in {}\n",
         res.converged ? "converged" : "NOT converged", f.CL, f.CD, f.CM, res.cycles, res.drop,
         res.seconds, out);
-  }
   return code;
 }
 

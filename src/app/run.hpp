@@ -8,11 +8,15 @@ namespace sg::app {
 struct RunOptions {
   std::string case_path;
   std::vector<std::string> overrides;
-  std::string output;  // default: results/<case name>
+  std::string output;   // default: results/<case name>
+  std::string restart;  // continue the run whose output directory this is (from checkpoint.bin)
   bool quiet = false;
+  std::string program = "stillgrid";  // argv[0], for the resume command printed on a stop
 };
 
-// Returns the process exit code (0 converged, 2 not converged, 3 diverged).
+// Returns the process exit code: 0 converged (or the unsteady run complete), 2 not converged, 3
+// diverged, 128 + the signal number (130 SIGINT, 143 SIGTERM) on a clean stop; bad input throws
+// InputError (exit code 1 in main).
 int run_case(const RunOptions& o);
 
 }  // namespace sg::app

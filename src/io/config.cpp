@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -13,6 +14,10 @@
 namespace sg {
 
 namespace {
+
+// While parse_case runs: where every section records each key it reads with its final value
+// (from the file, an override or the default), for CaseConfig::resolved.
+thread_local std::map<std::string, std::string>* g_resolved = nullptr;
 
 // A section of the case file: typed reads with defaults and ranges; at the end every key that was
 // not read is an error.
@@ -23,6 +28,15 @@ class Section {
 
   template <class T>
   void read(const char* key, T& out) {
+    read_value(key, out);
+    if (!g_resolved) return;
+    if constexpr (std::is_same_v<T, std::string>)
+      (*g_resolved)[qualified(key)] = fmt::format("\"{}\"", out);
+    else
+      (*g_resolved)[qualified(key)] = fmt::format("{}", out);
+  }
+  template <class T>
+  void read_value(const char* key, T& out) {
     used_.insert(key);
     if (!t_) return;
     const toml::node* n = t_->get(key);
@@ -64,6 +78,11 @@ class Section {
                 one_line(out), list);
   }
   void read_vec3(const char* key, Vec3& out) {
+    read_vec3_value(key, out);
+    if (g_resolved)
+      (*g_resolved)[qualified(key)] = fmt::format("[{}, {}, {}]", out.x, out.y, out.z);
+  }
+  void read_vec3_value(const char* key, Vec3& out) {
     used_.insert(key);
     if (!t_) return;
     const toml::node* n = t_->get(key);
@@ -221,6 +240,10 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
 
   CaseConfig c;
   c.file = source;
+  g_resolved = &c.resolved;
+  struct Reset {
+    ~Reset() { g_resolved = nullptr; }
+  } reset;
   {
     Section s(&root, "", source);
     for (const char* k : kSections) s.mark(k);
@@ -289,6 +312,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
   {
     Section s(sub(root, "time", source), "time", source);
     c.time.enabled = s.table() != nullptr;
+    c.resolved["time"] = c.time.enabled ? "present" : "absent";
     UnsteadyParams& u = c.time.params;
     s.read("steps_per_period", u.steps_per_period, 4, 100000);
     s.read("periods", u.periods, 1, 10000);
@@ -327,6 +351,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     Section s(sub(root, "output", source), "output", source);
     s.read("monitor_every", c.output.monitor_every, 1, 1000000);
     s.read("cgns", c.output.cgns);
+    s.read("checkpoint_every", c.output.checkpoint_every, 0, 100000000);
     s.finish();
   }
   return c;
@@ -350,6 +375,18 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
   if (!c.grid.file.empty() && fs::path(c.grid.file).is_relative())
     c.grid.file = (p.parent_path() / c.grid.file).string();
   return c;
+}
+
+std::string restart_settings(const CaseConfig& c) {
+  std::string s;
+  for (const auto& [key, value] : c.resolved)
+    if (!restart_may_change(key)) s += key + " = " + value + "\n";
+  return s;
+}
+
+bool restart_may_change(const std::string& key) {
+  return key.starts_with("output.") || key == "solver.max_cycles" || key == "time.periods" ||
+         key == "time.max_steps";
 }
 
 }  // namespace sg

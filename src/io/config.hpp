@@ -1,6 +1,7 @@
 // Case files: TOML parsed once into typed structs per module (STYLE.md §7). Unknown keys, wrong
 // types and out-of-range values are errors that name the file and the key.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct MultigridConfig {
 struct OutputConfig {
   int monitor_every = 10;
   bool cgns = true;
+  // A checkpoint (checkpoint.bin) after every this many multigrid cycles: in the steady stage
+  // after that cycle, in the unsteady stage after the physical step in which the count is
+  // reached; also at the end of each stage and on a clean stop (0: only then).
+  int checkpoint_every = 100;
 };
 
 struct TimeConfig {
@@ -83,6 +88,9 @@ struct CaseConfig {
   OutputConfig output;
   TimeConfig time;
   MotionConfig motion;
+  // Every key read, as "section.key" (grid.bc[1].face, ...), with its final value in TOML-like
+  // syntax: the fully resolved settings, defaults included.
+  std::map<std::string, std::string> resolved;
 };
 
 // `path` is a case directory (containing case.toml) or a .toml file. Each override is
@@ -92,5 +100,11 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
 // The same from TOML text (tests).
 CaseConfig parse_case(const std::string& text, const std::string& source,
                       const std::vector<std::string>& overrides = {});
+
+// The resolved settings a restart must match ("key = value" lines, sorted): all but those that
+// only affect output or the length of the run (restart_may_change).
+std::string restart_settings(const CaseConfig& c);
+// output.*, solver.max_cycles, time.periods, time.max_steps.
+bool restart_may_change(const std::string& key);
 
 }  // namespace sg

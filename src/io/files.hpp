@@ -1,11 +1,12 @@
-// Small file utilities: atomic writes (temporary file, flush, rename), output directories.
+// Small file utilities: atomic writes (temporary file, fsync, rename), output directories.
 #pragma once
 #include <string>
 
 namespace sg {
 
-// Writes `content` to `path` through `path.tmp`, flushed and renamed, so a crash mid-write leaves
-// the previous file intact. Throws InputError naming the path on failure.
+// Writes `content` to `path` through `path.tmp`, fsync'ed and renamed (the directory fsync'ed
+// too), so a crash mid-write leaves the previous file intact. Throws InputError naming the path
+// on failure.
 void write_file_atomic(const std::string& path, const std::string& content);
 
 // Creates `dir` (and parents) and checks that a file can be written there; InputError otherwise.

@@ -35,6 +35,12 @@ class Multigrid {
   Level& level(int l) { return lv_[l]; }
   int levels() const { return int(lv_.size()); }
   std::size_t memory_bytes() const;
+  // The state a cycle carries over besides the fine-level solution: the far-field vortex
+  // circulation (checkpoints; restoring it and the fine W continues a run bit for bit).
+  real circulation() const { return fp_[0].vortex.circulation; }
+  void set_circulation(real gamma) {
+    for (auto& fp : fp_) fp.vortex.circulation = gamma;
+  }
 
   // Time-dependent problems (dual time stepping):
   // the BDF coefficient c and the old-time source Q of the fine level, copied/summed to every

@@ -28,6 +28,8 @@ struct SteadyResult {
   real drop = 0;
   int cycles = 0;
   real seconds = 0;
+  real first_residual = 0;  // the reference of `drop` (the residual of cycle 1)
+  bool stopped = false;     // the control callback ended the run early
 };
 
 // One pseudo-time cycle of whatever scheme the caller uses (single grid RK or a multigrid cycle);
@@ -35,7 +37,19 @@ struct SteadyResult {
 using CycleFn = std::function<real()>;
 using MonitorFn = std::function<void(const CycleRecord&, const SteadyParams&)>;
 
+// Called after every cycle that does not end the run, with the run so far; returning false stops
+// it there (`stopped`). Used for checkpoints and a clean stop on a signal.
+using CycleControl = std::function<bool(const SteadyResult&)>;
+
 SteadyResult run_steady(Level& fine, const FlowParams& fp, const ReferenceValues& ref,
                         const SteadyParams& sp, const CycleFn& cycle, const MonitorFn& monitor);
+
+// The same, continuing `res` in place: an empty `res` starts a run, one restored from a checkpoint
+// (with the fine-level solution of its last cycle) goes on from cycle res.cycles + 1, bit for bit
+// as if it had not stopped. A converged `res` returns at once. On a DivergenceError `res` holds
+// the cycles before the one that diverged.
+void run_steady(SteadyResult& res, Level& fine, const FlowParams& fp, const ReferenceValues& ref,
+                const SteadyParams& sp, const CycleFn& cycle, const MonitorFn& monitor,
+                const CycleControl& control = nullptr);
 
 }  // namespace sg

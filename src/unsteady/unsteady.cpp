@@ -20,43 +20,62 @@ UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams
       motion_(motion),
       up_(up),
       grid_at_(std::move(grid_at)) {
-  if (!grid_at_) grid_at_ = [this](real t) { return moved_grid(base_, motion_, t); };
-  if (motion.omega <= 0) input_error("motion: the reduced frequency must be positive");
-  dt_ = 2 * std::numbers::pi / motion.omega / up.steps_per_period;
+  if (up.dt <= 0 && motion.omega <= 0)
+    input_error("motion: the reduced frequency must be positive");
+  start();
+}
+
+UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams& fp,
+                               const ReferenceValues& ref, CoupledStructure& structure,
+                               const UnsteadyParams& up)
+    : mg_(mg), base_(base), current_(base), fp_(fp), ref_(ref), up_(up), structure_(&structure) {
+  if (up.dt <= 0) input_error("time.dt: a coupled structure needs a positive physical step");
+  start();
+}
+
+void UnsteadySolver::start() {
+  dt_ = up_.dt > 0 ? up_.dt : 2 * std::numbers::pi / motion_.omega / up_.steps_per_period;
   if (up_.method == WallMethod::MovingGrid) {
     // The grid at t = 0 may be displaced (a plunge h₀ sin(ωt + φ) with φ ≠ 0): start from it, at
     // rest, with the flow as it is (exact for a translation).
-    current_ = grid_at_(0);
+    current_ = grid_at_ ? grid_at_(0) : moved_grid(base_, wall_at(0));
     std::vector<BlockGeometry> geos;
     for (std::size_t ib = 0; ib < current_.blocks.size(); ++ib)
       geos.push_back(
           compute_geometry(current_.blocks[ib], "moved grid", mg_.fine().blocks[ib].geo.active));
     mg_.set_fine_geometry(std::move(geos), current_);
   }
+  grid_n_ = current_;
   for (const auto& b : mg_.fine().blocks) {
     Wn_.push_back(b.W);
     Vn_.push_back(b.geo.vol);
     dV_.emplace_back();
   }
+  dVnext_ = dV_;
   Wnm1_ = Wn_;
   Vnm1_ = Vn_;
 }
 
+SurfaceMotion UnsteadySolver::wall_at(real t) const {
+  return structure_ ? structure_->motion() : motion_at(motion_, t);
+}
+
 void UnsteadySolver::move_wall(real t, bool bdf2) {
   if (up_.method == WallMethod::Transpiration) {
-    const WallArrays w = transpiration_wall(base_, motion_, t);
+    const WallArrays w = transpiration_wall(base_, wall_at(t));
     mg_.set_wall_motion(w.area, w.vbn, w.centre);
     return;
   }
   // Moving grid: metrics at t_{n+1}, face volume rates from the swept volumes,
   //   ω = (3 δV^{n+1} − δV^n)/(2Δt) (BDF2) or δV^{n+1}/Δt (BDF1),
-  // so Σ_faces ω = (3V^{n+1} − 4V^n + V^{n−1})/(2Δt): the discrete GCL of the BDF term.
-  const Grid next = grid_at_(t);
+  // so Σ_faces ω = (3V^{n+1} − 4V^n + V^{n−1})/(2Δt): the discrete GCL of the BDF term. With a
+  // coupled structure this is repeated every inner cycle, always from the grid at t_n.
+  const Grid next = grid_at_ ? grid_at_(t) : moved_grid(base_, wall_at(t));
   std::vector<BlockGeometry> geos;
   for (std::size_t ib = 0; ib < next.blocks.size(); ++ib) {
     BlockGeometry g =
         compute_geometry(next.blocks[ib], "moved grid", mg_.fine().blocks[ib].geo.active);
-    auto dv = swept_volumes(current_.blocks[ib], next.blocks[ib], g);
+    auto dv = swept_volumes(grid_n_.blocks[ib], next.blocks[ib], g);
     for (int d = 0; d < 3; ++d) {
       if (dv[d].empty()) continue;
       g.omega[d].resize(dv[d].size());
@@ -64,7 +83,7 @@ void UnsteadySolver::move_wall(real t, bool bdf2) {
       for (std::size_t f = 0; f < dv[d].size(); ++f)
         g.omega[d][f] = two ? (3 * dv[d][f] - dV_[ib][d][f]) / (2 * dt_) : dv[d][f] / dt_;
     }
-    dV_[ib] = std::move(dv);
+    dVnext_[ib] = std::move(dv);
     geos.push_back(std::move(g));
   }
   mg_.set_fine_geometry(std::move(geos), next);
@@ -91,6 +110,8 @@ void UnsteadySolver::set_time_source(bool bdf2) {
 }
 
 void UnsteadySolver::shift_history() {
+  grid_n_ = current_;
+  std::swap(dV_, dVnext_);
   for (std::size_t ib = 0; ib < mg_.fine().blocks.size(); ++ib) {
     std::swap(Wnm1_[ib], Wn_[ib]);
     std::swap(Vnm1_[ib], Vn_[ib]);
@@ -102,6 +123,7 @@ void UnsteadySolver::shift_history() {
 StepRecord UnsteadySolver::step() {
   const bool bdf2 = n_ >= 1;
   const real t = (n_ + 1) * dt_;
+  if (structure_) structure_->begin_step(t, dt_);
   move_wall(t, bdf2);
   set_time_source(bdf2);
   StepRecord rec;
@@ -119,30 +141,62 @@ StepRecord UnsteadySolver::step() {
     if (it == 1) first = r;
     rec.inner = it;
     rec.inner_drop = r > 0 && first > 0 ? std::log10(first / r) : 0;
+    bool structure_settled = true;
+    if (structure_) {
+      // The loads of this cycle give the structure's next estimate, and the wall follows it.
+      structure_settled = structure_->update(mg_.fine(), fp_) < up_.structure_tol;
+      move_wall(t, bdf2);
+    }
     const bool forces_settled = it > 2 && std::abs(rec.forces.CL - prev.CL) < up_.force_tol &&
                                 std::abs(rec.forces.CM - prev.CM) < up_.force_tol;
     prev = rec.forces;
-    if (rec.inner_drop >= up_.inner_drop || forces_settled) break;
+    if ((rec.inner_drop >= up_.inner_drop || forces_settled) && structure_settled) break;
   }
   shift_history();
+  if (structure_) {
+    structure_->end_step();
+    rec.structure = structure_->record();
+  }
   ++n_;
   return rec;
 }
 
-UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& hook) {
-  UnsteadyResult res;
-  const auto t0 = std::chrono::steady_clock::now();
+UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& hook,
+                                   const StepControl& control) {
+  // The run state lives in members, so that a run restored from a checkpoint goes on from it.
+  UnsteadyResult& res = res_;
+  res.stopped = false;
+  // Elapsed time goes on from that of a restored run.
+  const real before = res.steps.empty() ? 0 : res.steps.back().seconds;
+  const auto t0 = std::chrono::steady_clock::now() -
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<real>(before));
   const int n = up_.steps_per_period;
   SurfaceHarmonics& h = res.harmonics;
-  h.points = wall_surface(mg_.fine(), fp_);  // positions and normals of the mean wall (t = 0)
-  // Fourier sums of the period under way; kept from the last complete period.
-  std::vector<real> mean(h.points.size()), re(h.points.size()), im(h.points.size());
-  for (int s = 0; s < n * up_.periods; ++s) {
+  if (!started_) {
+    h.points = wall_surface(mg_.fine(), fp_);  // positions and normals of the mean wall (t = 0)
+    // Fourier sums of the period under way; kept from the last complete period.
+    sum_mean_.assign(h.points.size(), 0.0);
+    sum_re_.assign(h.points.size(), 0.0);
+    sum_im_.assign(h.points.size(), 0.0);
+    started_ = true;
+  }
+  std::vector<real>&mean = sum_mean_, &re = sum_re_, &im = sum_im_;
+  const bool forced = motion_.omega > 0;  // periodic forcing: harmonics and periodicity
+  const int steps = up_.max_steps > 0 ? up_.max_steps : n * up_.periods;
+  const int first = n_;
+  for (int s = n_; s < steps && !res.periodic; ++s) {
+    // Between two steps of this call: checkpoints, a clean stop.
+    if (s > first && control && !control(res.steps.back())) {
+      res.stopped = true;
+      break;
+    }
     StepRecord rec = step();
     rec.seconds = std::chrono::duration<real>(std::chrono::steady_clock::now() - t0).count();
     res.steps.push_back(rec);
     if (monitor) monitor(rec, up_);
     if (hook) hook(rec, mg_.fine());
+    if (!forced) continue;
     {
       // Fourier sums over the last period (steps at t = (s+1)Δt cover one period exactly).
       const std::vector<SurfacePoint> pts = wall_surface(mg_.fine(), fp_);
@@ -174,6 +228,70 @@ UnsteadyResult UnsteadySolver::run(const StepMonitor& monitor, const StepHook& h
   }
   res.seconds = std::chrono::duration<real>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+UnsteadyState UnsteadySolver::save_state() const {
+  UnsteadyState s;
+  s.step = n_;
+  s.Wn = Wn_;
+  s.Wnm1 = Wnm1_;
+  s.Vn = Vn_;
+  s.Vnm1 = Vnm1_;
+  s.dV = dV_;
+  if (up_.method == WallMethod::MovingGrid)
+    for (const auto& b : grid_n_.blocks) s.nodes.push_back(b.nodes);
+  s.steps = res_.steps;
+  s.periods = res_.periods;
+  s.periodic = res_.periodic;
+  s.harmonics = res_.harmonics;
+  s.sum_mean = sum_mean_;
+  s.sum_re = sum_re_;
+  s.sum_im = sum_im_;
+  return s;
+}
+
+void UnsteadySolver::restore_state(const UnsteadyState& s) {
+  // A coupled structure's state is not part of UnsteadyState yet.
+  if (structure_) input_error("restart: a run with a coupled structure cannot be restored yet");
+  const std::size_t nb = mg_.fine().blocks.size();
+  SG_ASSERT(s.Wn.size() == nb && s.Wnm1.size() == nb && s.Vn.size() == nb && s.Vnm1.size() == nb &&
+            s.dV.size() == nb);
+  SG_ASSERT(up_.method != WallMethod::MovingGrid || s.nodes.size() == nb);
+  for (std::size_t ib = 0; ib < nb; ++ib) {
+    const std::size_t size = mg_.fine().blocks[ib].W.c[0].size();
+    for (int q = 0; q < NVAR; ++q)
+      SG_ASSERT(s.Wn[ib].c[q].size() == size && s.Wnm1[ib].c[q].size() == size);
+    SG_ASSERT(s.Vn[ib].size() == size && s.Vnm1[ib].size() == size);
+    if (up_.method == WallMethod::MovingGrid)
+      SG_ASSERT(s.nodes[ib].size() == base_.blocks[ib].nodes.size());
+  }
+  n_ = s.step;
+  Wn_ = s.Wn;
+  Wnm1_ = s.Wnm1;
+  Vn_ = s.Vn;
+  Vnm1_ = s.Vnm1;
+  dV_ = s.dV;
+  for (std::size_t ib = 0; ib < nb; ++ib) mg_.fine().blocks[ib].W = Wn_[ib];
+  if (up_.method == WallMethod::MovingGrid) {
+    current_ = base_;
+    std::vector<BlockGeometry> geos;
+    for (std::size_t ib = 0; ib < nb; ++ib) {
+      current_.blocks[ib].nodes = s.nodes[ib];
+      geos.push_back(
+          compute_geometry(current_.blocks[ib], "moved grid", mg_.fine().blocks[ib].geo.active));
+    }
+    mg_.set_fine_geometry(std::move(geos), current_);
+    grid_n_ = current_;
+  }
+  res_ = UnsteadyResult{};
+  res_.steps = s.steps;
+  res_.periods = s.periods;
+  res_.periodic = s.periodic;
+  res_.harmonics = s.harmonics;
+  sum_mean_ = s.sum_mean;
+  sum_re_ = s.sum_re;
+  sum_im_ = s.sum_im;
+  started_ = s.step > 0 || !s.harmonics.points.empty();
 }
 
 }  // namespace sg

@@ -1,0 +1,144 @@
+#include "coupling/modal_wall.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/error.hpp"
+#include "solver/forces.hpp"
+
+namespace sg::coupling {
+
+std::size_t ModalWall::Vec3Hash::operator()(const Vec3& v) const {
+  const auto h = [](double x) { return std::hash<std::uint64_t>{}(std::bit_cast<std::uint64_t>(x)); };
+  return h(v.x) ^ (h(v.y) * 0x9e3779b97f4a7c15ULL) ^ (h(v.z) * 0xc2b2ae3d27d4eb4fULL);
+}
+
+namespace {
+
+// Every node of the grid's wall patches, each once.
+std::vector<Vec3> wall_nodes(const Grid& g) {
+  std::vector<Vec3> pts;
+  for (const auto& p : g.patches) {
+    if (p.type != BcType::Wall) continue;
+    const Block& b = g.blocks[p.block];
+    for (int k = p.range.begin.k; k <= p.range.end.k; ++k)
+      for (int j = p.range.begin.j; j <= p.range.end.j; ++j)
+        for (int i = p.range.begin.i; i <= p.range.end.i; ++i) pts.push_back(b.node(i, j, k));
+  }
+  return pts;
+}
+
+}  // namespace
+
+ModalWall::ModalWall(const structure::ModalModel& model, const Grid& base, const Level& fine,
+                     const FlowScales& scales, const structure::ModalState& start,
+                     const structure::TpsOptions& tps)
+    : integrator_(model), scales_(scales), estimate_(start) {
+  structure::check_modal(model, "structure");
+  const int n = int(model.modes.size());
+  if (int(start.xi.size()) != n || int(start.xi_dot.size()) != n)
+    throw std::logic_error("ModalWall: the initial state must have one value per mode");
+  // Shapes at the wall nodes (the material points the wall motion is asked for), in grid units.
+  const std::vector<Vec3> nodes = wall_nodes(base);
+  std::vector<Vec3> nodes_m(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) nodes_m[i] = scales.length * nodes[i];
+  const structure::ModalModel at_nodes = structure::interpolate_modes(model, nodes_m, tps);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    std::vector<Vec3>& phi = phi_nodes_[nodes[i]];
+    phi.resize(n);
+    for (int m = 0; m < n; ++m) phi[m] = (1 / scales.length) * at_nodes.modes[m].shape[i];
+  }
+  // Shapes at the wall face centres of the mean wall, for the generalised forces.
+  const std::vector<SurfacePoint> faces = wall_surface(fine, FlowParams{});
+  std::vector<Vec3> centres_m;
+  for (const auto& f : faces) centres_m.push_back(scales.length * f.x);
+  const structure::ModalModel at_faces = structure::interpolate_modes(model, centres_m, tps);
+  phi_faces_.resize(n);
+  for (int m = 0; m < n; ++m) phi_faces_[m] = at_faces.modes[m].shape;
+  integrator_.set_initial(0.0, start);
+  q_.assign(n, 0.0);
+}
+
+void ModalWall::begin_step(real, real dt) {
+  estimate_ = integrator_.begin_step(dt * scales_.time());
+  r_prev_.clear();  // the relaxed force carries over from the last step
+}
+
+SurfaceMotion ModalWall::motion() const {
+  // d = Σ ξ_i φ_i (grid units), q_b = Σ ξ_i' φ_i / a∞ (flow units).
+  const auto sum = [this](const std::vector<double>& c, double scale) {
+    return [this, c, scale](Vec3 x0) {
+      const auto it = phi_nodes_.find(x0);
+      if (it == phi_nodes_.end())
+        throw std::logic_error("ModalWall: wall motion asked for a point that is not a wall node");
+      Vec3 d{};
+      for (std::size_t m = 0; m < c.size(); ++m) d += (scale * c[m]) * it->second[m];
+      return d;
+    };
+  };
+  return {sum(estimate_.xi, 1.0), sum(estimate_.xi_dot, scales_.length / scales_.a), false};
+}
+
+real ModalWall::update(const Level& fine, const FlowParams& fp) {
+  // Q_i = −Σ_f (p − p∞) S_f·φ_i: flow units × ρ∞a∞² (pressure) × length² (area).
+  q_ = generalised_forces(fine, fp, phi_faces_);
+  const double to_si = scales_.pressure() * scales_.length * scales_.length;
+  for (auto& q : q_) q *= to_si;
+  // One flow cycle and one structural solve are a fixed-point iteration whose gain can exceed one
+  // (in pseudo time the flow answers a wall velocity with an acoustic pressure ρ∞a∞Δq_b), so the
+  // force that drives the structure is relaxed, Q* ← Q* + ω (Q − Q*), with Aitken's ω from the
+  // last two residuals measured as displacements, r = ξ(Q) − ξ(Q*) (Irons & Tuck 1969).
+  const int n = n_modes();
+  if (q_relaxed_.empty()) q_relaxed_ = q_;
+  const structure::ModalState full = integrator_.solve(q_);
+  const structure::ModalState held = integrator_.solve(q_relaxed_);
+  std::vector<double> r(n);
+  for (int m = 0; m < n; ++m) r[m] = full.xi[m] - held.xi[m];
+  if (!r_prev_.empty()) {
+    double num = 0, den = 0;
+    for (int m = 0; m < n; ++m) {
+      const double dr = r[m] - r_prev_[m];
+      num += r_prev_[m] * dr;
+      den += dr * dr;
+    }
+    if (den > 0) omega_ = std::clamp(-omega_ * num / den, kOmegaMin, 1.0);
+  }
+  r_prev_ = r;
+  for (int m = 0; m < n; ++m) q_relaxed_[m] += omega_ * (q_[m] - q_relaxed_[m]);
+  const structure::ModalState next = integrator_.solve(q_relaxed_);
+  double change = 0, size = 0;
+  for (int m = 0; m < n; ++m) {
+    change = std::max(change, std::abs(next.xi[m] - estimate_.xi[m]));
+    size = std::max(size, std::abs(next.xi[m]));
+  }
+  if (std::getenv("SG_DEBUG_COUPLING"))
+    std::fprintf(stderr, "update: Q %.4e %.4e omega %.3f -> xi %.6e %.6e\n", q_[0], q_[1], omega_,
+                 next.xi[0], next.xi[1]);
+  estimate_ = next;
+  return size > 0 ? change / size : change;
+}
+
+void ModalWall::end_step() {
+  integrator_.accept();
+  estimate_ = integrator_.state();
+  omega_ = std::min(omega_, kOmegaStart);
+}
+
+std::vector<real> ModalWall::record() const {
+  std::vector<real> r = integrator_.state().xi;
+  r.insert(r.end(), integrator_.state().xi_dot.begin(), integrator_.state().xi_dot.end());
+  r.insert(r.end(), q_.begin(), q_.end());
+  return r;
+}
+
+std::vector<std::string> ModalWall::record_names() const {
+  std::vector<std::string> n;
+  for (const char* what : {"xi", "xi_dot", "Q"})
+    for (int m = 1; m <= n_modes(); ++m) n.push_back(what + std::to_string(m));
+  return n;
+}
+
+}  // namespace sg::coupling

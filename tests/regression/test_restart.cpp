@@ -1,0 +1,338 @@
+// Long runs that survive faults, through the stillgrid executable: a run killed with SIGKILL at an
+// arbitrary moment and restarted from its last checkpoint ends bit-identical to the run that was
+// not interrupted (history rows and summary numbers, steady and unsteady); SIGTERM and SIGINT stop
+// cleanly with a checkpoint, summary.json and the command that resumes; a diverging case stops
+// with exit code 3 naming the cell; bad restarts are refused with one line.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "../support/scratch.hpp"
+#include "io/checkpoint.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSteady = STILLGRID_SOURCE_DIR "/cases/naca0012_steady";
+const std::string kUnsteady = STILLGRID_SOURCE_DIR "/cases/naca0012_ct5";
+
+// Small grids: about 1.5 s per run on one core.
+const std::vector<std::string> kSmall = {"grid.ni=64",        "grid.nj=16",
+                                         "grid.n_wake=8",     "multigrid.levels=2",
+                                         "output.cgns=false", "output.checkpoint_every=10"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// `stillgrid run <case> --set ... <extra>` as a child process, output to `log`, one thread.
+class Child {
+ public:
+  Child(const std::string& case_dir, const std::vector<std::string>& sets,
+        const std::vector<std::string>& extra, const std::string& log) {
+    std::vector<std::string> args = {STILLGRID_EXE, "run", case_dir};
+    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      setenv("OMP_NUM_THREADS", "1", 1);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  // Still running (reaps it otherwise).
+  bool running() {
+    if (done_) return false;
+    if (waitpid(pid_, &status_, WNOHANG) == pid_) done_ = true;
+    return !done_;
+  }
+  void signal(int sig) { kill(pid_, sig); }
+  // Exit code, or minus the signal that ended it.
+  int wait() {
+    if (!done_) waitpid(pid_, &status_, 0);
+    done_ = true;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -WTERMSIG(status_);
+  }
+  // Waits until `file` exists (true) or the child ends (false).
+  bool wait_for(const std::string& file) {
+    while (running()) {
+      if (fs::exists(file)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool done_ = false;
+};
+
+int run(const std::string& case_dir, const std::vector<std::string>& sets,
+        const std::vector<std::string>& extra, const std::string& log) {
+  return Child(case_dir, sets, extra, log).wait();
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// A CSV without its wall-clock `seconds` column (the only column that differs between runs).
+std::vector<std::string> rows(const std::string& p) {
+  std::istringstream in(slurp(p));
+  std::string line;
+  std::vector<std::string> out;
+  int skip = -1;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    if (out.empty())
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k] == "seconds") skip = int(k);
+    std::string r;
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      if (int(k) != skip) r += cols[k] + ",";
+    out.push_back(r);
+  }
+  return out;
+}
+
+// summary.json without the wall-clock figures.
+nlohmann::json summary(const std::string& dir) {
+  nlohmann::json j = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  for (const char* k : {"wall_seconds", "unsteady_wall_seconds", "seconds_per_period"}) j.erase(k);
+  return j;
+}
+
+void expect_same_results(const std::string& ref, const std::string& dir,
+                         const std::vector<std::string>& files) {
+  EXPECT_EQ(summary(ref).dump(1), summary(dir).dump(1));
+  for (const auto& f : files) {
+    const auto a = rows(ref + "/" + f), b = rows(dir + "/" + f);
+    EXPECT_GT(a.size(), 2u) << f;
+    EXPECT_EQ(a.size(), b.size()) << f;
+    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+      ASSERT_EQ(a[k], b[k]) << f << " row " << k;
+  }
+}
+
+int random_ms(int lo, int hi) {
+  static std::mt19937 gen(std::random_device{}());
+  const int ms = std::uniform_int_distribution<int>(lo, hi)(gen);
+  std::printf("  killing %d ms after the checkpoint appeared\n", ms);
+  return ms;
+}
+
+// Starts a run (or restart), kills it with SIGKILL `ms` after `file` appears; the run must still
+// have been going.
+void kill_after(const std::string& case_dir, const std::vector<std::string>& sets,
+                const std::vector<std::string>& extra, const std::string& file, int ms,
+                const std::string& log) {
+  Child c(case_dir, sets, extra, log);
+  ASSERT_TRUE(c.wait_for(file)) << "the run ended before writing " << file << ":\n" << slurp(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+  c.signal(SIGKILL);
+  ASSERT_EQ(c.wait(), -SIGKILL) << "the run ended before it was killed:\n" << slurp(log);
+}
+
+class Restart : public sg::testing::ScratchDirTest {};
+
+}  // namespace
+
+TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
+  const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
+  const std::string ref = path("ref"), dir = path("run");
+  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  kill_after(kSteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin", random_ms(0, 600),
+             path("kill.log"));
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  std::printf("  restarting after cycle %d\n", ck.steady.cycles);
+  EXPECT_FALSE(fs::exists(dir + "/summary.json"));
+  ASSERT_EQ(run(kSteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
+      << slurp(path("restart.log"));
+  expect_same_results(ref, dir, {"history.csv", "surface.csv"});
+}
+
+TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
+  // Moving grid: killed in the steady stage and again in the unsteady one.
+  const auto sets = with(kSmall, {"solver.max_cycles=150", "time.steps_per_period=8",
+                                  "time.periods=3", "time.inner_cycles=15"});
+  const std::string ref = path("ref"), dir = path("run");
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  kill_after(kUnsteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin", random_ms(0, 150),
+             path("kill1.log"));
+  std::printf("  restarting after steady cycle %d\n",
+              sg::read_checkpoint(dir + "/checkpoint.bin").steady.cycles);
+  kill_after(kUnsteady, sets, {"-q", "--restart", dir}, dir + "/history.csv", random_ms(0, 500),
+             path("kill2.log"));
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  std::printf("  restarting after %s %d\n", ck.unsteady ? "physical step" : "steady cycle",
+              ck.unsteady ? ck.state.step : ck.steady.cycles);
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
+      << slurp(path("restart.log"));
+  expect_same_results(ref, dir,
+                      {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
+}
+
+TEST_F(Restart, SigtermStopsCleanlyAndTheCommandPrintedResumes) {
+  const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
+  const std::string ref = path("ref"), dir = path("run");
+  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  {
+    Child c(kSteady, sets, {"-q", "-o", dir}, path("stop.log"));
+    ASSERT_TRUE(c.wait_for(dir + "/checkpoint.bin"));
+    c.signal(SIGTERM);
+    EXPECT_EQ(c.wait(), 143);
+  }
+  const std::string log = slurp(path("stop.log"));
+  std::printf("%s", log.c_str());
+  EXPECT_NE(log.find("stillgrid: stopped by SIGTERM after steady cycle "), std::string::npos);
+  const nlohmann::json s = summary(dir);
+  EXPECT_EQ(s["converged"], false);
+  EXPECT_EQ(s["stopped"], "SIGTERM");
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  EXPECT_EQ(ck.steady.cycles, s["cycles"].get<int>());
+  EXPECT_EQ(s["checkpoint"], fmt::format("steady cycle {}", ck.steady.cycles));
+  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.steady.cycles + 1));
+  // The resume command, run as printed (through the shell).
+  const std::string key = "stillgrid: resume with: ";
+  const auto at = log.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::string cmd = log.substr(at + key.size(), log.find('\n', at) - at - key.size());
+  EXPECT_NE(cmd.find(" --restart "), std::string::npos);
+  setenv("OMP_NUM_THREADS", "1", 1);
+  EXPECT_EQ(std::system((cmd + " > " + path("resume.log") + " 2>&1").c_str()), 0)
+      << cmd << "\n"
+      << slurp(path("resume.log"));
+  expect_same_results(ref, dir, {"history.csv", "surface.csv"});
+}
+
+TEST_F(Restart, SigintInTheUnsteadyStageStopsAndResumesBitIdentical) {
+  const auto sets =
+      with(kSmall, {"solver.max_cycles=150", "time.steps_per_period=8", "time.periods=3",
+                    "time.inner_cycles=15", "wall.method=transpiration"});
+  const std::string ref = path("ref"), dir = path("run");
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  {
+    Child c(kUnsteady, sets, {"-q", "-o", dir}, path("stop.log"));
+    ASSERT_TRUE(c.wait_for(dir + "/history.csv"));
+    c.signal(SIGINT);
+    EXPECT_EQ(c.wait(), 130) << slurp(path("stop.log"));
+  }
+  const std::string log = slurp(path("stop.log"));
+  std::printf("%s", log.c_str());
+  EXPECT_NE(log.find("stillgrid: stopped by SIGINT after physical step "), std::string::npos);
+  EXPECT_EQ(summary(dir)["stopped"], "SIGINT");
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  ASSERT_TRUE(ck.unsteady);
+  EXPECT_LT(ck.state.step, 24);
+  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.state.step + 1));
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("resume.log")), 0)
+      << slurp(path("resume.log"));
+  expect_same_results(ref, dir,
+                      {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
+}
+
+TEST_F(Restart, DivergenceStopsWithCode3AndKeepsTheLastGoodCheckpoint) {
+  const std::string dir = path("run");
+  // CFL 20 on the single grid: diverges within about 10 cycles.
+  const auto sets =
+      with(kSmall, {"solver.cfl=20", "output.checkpoint_every=1", "multigrid.levels=1"});
+  EXPECT_EQ(run(kSteady, sets, {"-q", "-o", dir}, path("run.log")), 3);
+  const std::string log = slurp(path("run.log"));
+  std::printf("%s", log.c_str());
+  EXPECT_NE(log.find("stillgrid: solution diverged: block 1 cell ("), std::string::npos);
+  EXPECT_NE(log.find(") at ("), std::string::npos);
+  EXPECT_NE(log.find("the last good checkpoint, " + dir + "/checkpoint.bin after steady cycle "),
+            std::string::npos);
+  const nlohmann::json s = summary(dir);
+  EXPECT_EQ(s["converged"], false);
+  EXPECT_EQ(s["stopped"], "diverged");
+  EXPECT_TRUE(s["failure"].get<std::string>().starts_with("solution diverged: block 1 cell ("));
+  const int cycles = s["cycles"].get<int>();
+  EXPECT_GT(cycles, 0);
+  EXPECT_LT(cycles, 100);
+  // The checkpoint holds the last cycle before the one that diverged, and its state is sound.
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  EXPECT_EQ(ck.steady.cycles, cycles);
+  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(cycles + 1));
+  for (const auto& w : ck.W)
+    for (const auto& a : w.c)
+      for (double v : a) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST_F(Restart, BadRestartsAreRefusedWithOneLine) {
+  const std::string dir = path("run");
+  const auto sets = with(kSmall, {"solver.max_cycles=30"});
+  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", dir}, path("run.log")), 2);
+  const std::string ck = dir + "/checkpoint.bin";
+  auto refused = [&](const std::vector<std::string>& s, std::vector<std::string> extra) {
+    extra.push_back("-q");
+    EXPECT_EQ(run(kSteady, s, extra, path("bad.log")), 1);
+    const std::string m = slurp(path("bad.log"));
+    std::printf("  %s", m.c_str());
+    EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 1) << m;
+    return m;
+  };
+  EXPECT_EQ(refused(sets, {"--restart", path("nowhere")}),
+            "stillgrid: error: " + path("nowhere") +
+                ": --restart expects the output directory of an earlier run (no such directory)\n");
+  fs::create_directories(path("empty"));
+  EXPECT_EQ(refused(sets, {"--restart", path("empty")}),
+            "stillgrid: error: " + path("empty") +
+                "/checkpoint.bin: no checkpoint to restart from (no such file)\n");
+  EXPECT_NE(refused(with(sets, {"flow.mach=0.75"}), {"--restart", dir})
+                .find("checkpoint.bin: the checkpoint was written with other case settings: "
+                      "flow.mach = 0.8 there, 0.75 here"),
+            std::string::npos);
+  EXPECT_NE(refused(with(kSmall, {"solver.max_cycles=30", "grid.ni=96"}), {"--restart", dir})
+                .find("grid.ni = 64 there, 96 here"),
+            std::string::npos);
+  EXPECT_NE(refused(sets, {"--restart", dir, "-o", path("elsewhere")})
+                .find("a restart writes into the directory it continues"),
+            std::string::npos);
+  const std::string good = slurp(ck);
+  {
+    std::string bad = good;
+    bad[bad.size() / 2] ^= 1;
+    std::ofstream(ck, std::ios::binary | std::ios::trunc) << bad;
+  }
+  EXPECT_NE(refused(sets, {"--restart", dir}).find("checkpoint.bin: bad checksum"),
+            std::string::npos);
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() / 3);
+  EXPECT_NE(refused(sets, {"--restart", dir}).find("checkpoint.bin: truncated checkpoint"),
+            std::string::npos);
+  // Output and run-length keys may change: 20 more cycles.
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << good;
+  EXPECT_EQ(run(kSteady,
+                with(kSmall, {"solver.max_cycles=50", "output.monitor_every=5",
+                              "output.checkpoint_every=0"}),
+                {"-q", "--restart", dir}, path("more.log")),
+            2)
+      << slurp(path("more.log"));
+  EXPECT_EQ(summary(dir)["cycles"], 50);
+  EXPECT_EQ(rows(dir + "/history.csv").size(), 51u);
+}
