@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 
 #include "core/error.hpp"
@@ -15,6 +16,7 @@
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
+#include "structure/identify.hpp"
 #include "solver/multigrid.hpp"
 
 namespace sg::app {
@@ -121,13 +123,59 @@ std::pair<real, real> mean_amplitude(const std::vector<StepRecord>& st, int n, r
   return {sum / n, 0.5 * (hi - lo)};
 }
 
-std::string unsteady_history(const std::vector<StepRecord>& steps) {
-  std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds\n";
-  for (const auto& st : steps)
-    h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}\n", st.step,
+// One row per physical step; an aeroelastic run adds the time in seconds and the structure's
+// record (ξ_i, ξ_i', Q_i) after the columns every unsteady run has.
+std::string unsteady_history(const std::vector<StepRecord>& steps,
+                             const std::vector<std::string>& structure = {},
+                             double seconds_per_unit = 0) {
+  std::string h = "step,time,alpha_deg,plunge,CL,CD,CM,inner_cycles,inner_drop_orders,seconds";
+  if (!structure.empty()) h += ",time_s";
+  for (const auto& n : structure) h += "," + n;
+  h += "\n";
+  for (const auto& st : steps) {
+    h += fmt::format("{},{:.8f},{:.8f},{:.8f},{:.10f},{:.10f},{:.10f},{},{:.4f},{:.4f}", st.step,
                      st.time, st.alpha_deg, st.plunge, st.forces.CL, st.forces.CD, st.forces.CM,
                      st.inner, st.inner_drop, st.seconds);
+    if (!structure.empty()) h += fmt::format(",{:.10e}", st.time * seconds_per_unit);
+    for (real v : st.structure) h += fmt::format(",{:.10e}", v);
+    h += "\n";
+  }
   return h;
+}
+
+// Damping and frequency of the generalised displacements of an aeroelastic run, by the matrix
+// pencil on each ξ_i after the first `skip` fraction of the record (the start-up transient).
+nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_modes, double dt_s,
+                                 double skip, double omega_alpha) {
+  nlohmann::json modes = nlohmann::json::array(), best;
+  const std::size_t first = std::size_t(skip * steps.size());
+  for (int m = 0; m < n_modes; ++m) {
+    std::vector<double> x;
+    for (std::size_t k = first; k < steps.size(); ++k) x.push_back(steps[k].structure[m]);
+    nlohmann::json e{{"mode", m + 1}};
+    try {
+      structure::IdentifyOptions opt;
+      opt.n_modes = 2;
+      const auto fit = structure::identify_modes(x, dt_s, opt);
+      if (!fit.empty()) {
+        e["zeta"] = fit[0].zeta;
+        e["freq_hz"] = fit[0].damped_freq_hz;
+        e["amplitude"] = fit[0].amplitude;
+        if (fit.size() > 1) e["second"] = {{"zeta", fit[1].zeta}, {"freq_hz", fit[1].damped_freq_hz}};
+      }
+    } catch (const std::exception& ex) {
+      e["error"] = ex.what();
+    }
+    modes.push_back(e);
+  }
+  nlohmann::json r{{"modes", modes}};
+  // The response of mode 1 (first bending, the flutter mode's main part) decides.
+  if (!modes.empty() && modes[0].contains("zeta")) {
+    r["damping"] = modes[0]["zeta"];
+    r["freq_hz"] = modes[0]["freq_hz"];
+    r["freq_ratio"] = 2 * std::numbers::pi * modes[0]["freq_hz"].get<double>() / omega_alpha;
+  }
+  return r;
 }
 
 // The unsteady stage, from the steady flow or from `resume`; `save` writes a checkpoint. Returns
@@ -137,22 +185,50 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
                  const UnsteadyState* resume,
                  const std::function<void(const UnsteadySolver&)>& save, nlohmann::json& s) {
   const PrescribedMotion motion = make_motion(c, fp);
-  const UnsteadyParams& up = c.time.params;
-  UnsteadySolver solver(mg, grid, fp, ref, motion, up);
+  UnsteadyParams up = c.time.params;
+  // An aeroelastic case: the modal structure moves the wall; the time step and the number of
+  // steps follow from the flutter parameters.
+  const bool aero = c.aeroelastic.enabled;
+  std::optional<AeroelasticSetup> ae;
+  std::optional<coupling::ModalWall> wall;
+  if (aero) {
+    ae = make_aeroelastic(c);
+    up.dt = ae->dt();
+    up.max_steps = ae->steps;
+    up.periods = 1;
+    up.steps_per_period = std::max(4, ae->steps);
+    structure::TpsOptions tps;
+    tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
+    wall.emplace(ae->model, grid, mg.fine(), ae->scales, ae->start, tps);
+  }
+  UnsteadySolver solver = aero ? UnsteadySolver(mg, grid, fp, ref, *wall, up)
+                               : UnsteadySolver(mg, grid, fp, ref, motion, up);
   if (resume) solver.restore_state(*resume);
-  if (!quiet)
+  const std::vector<std::string> columns = aero ? wall->record_names() : std::vector<std::string>{};
+  const double unit_s = aero ? ae->scales.time() : 0;
+  auto history = [&](const std::vector<StepRecord>& st) {
+    return unsteady_history(st, columns, unit_s);
+  };
+  if (!quiet && aero)
+    fmt::print(
+        "aeroelastic: {} method, V_f = {}, mu = {}, U = {:.2f} m/s, rho = {:.5f} kg/m3, "
+        "{} modes, dt = {:.4g} s ({:.4g} flow units), {} steps ({} s)\n",
+        up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration", c.aeroelastic.vf,
+        c.aeroelastic.mass_ratio, ae->speed, ae->scales.rho, c.aeroelastic.n_modes,
+        ae->dt_seconds, up.dt, ae->steps, c.aeroelastic.duration);
+  else if (!quiet)
     fmt::print(
         "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
         "at most {} inner cycles\n",
         up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
         c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods, up.inner_cycles);
-  const int total = up.steps_per_period * up.periods;
+  const int total = aero ? up.max_steps : up.steps_per_period * up.periods;
   // Snapshots at the phases 0°, 90°, 180°, 270° of every period, each overwriting the previous
   // period's, so the files hold the last period run (steps_per_period divisible by 4; otherwise
   // the nearest earlier step).
   auto snapshot = [&](const StepRecord& st, const Level& fine) {
     const int into = (st.step - 1) % up.steps_per_period + 1;  // step within its period
-    if (!c.output.cgns || into <= 0 || (4 * into) % up.steps_per_period >= 4) return;
+    if (aero || !c.output.cgns || into <= 0 || (4 * into) % up.steps_per_period >= 4) return;
     const int phase = (360 * into / up.steps_per_period) % 360;
     write_solution_cgns(fmt::format("{}/snapshot_phase{:03d}.cgns", out, phase),
                         solver.current_grid(), fine, fp);
@@ -164,6 +240,15 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     r = solver.run(
         [&](const StepRecord& st, const UnsteadyParams&) {
           if (quiet) return;
+          if (aero) {
+            // One line per step (stillgrid flutter reads the "step n/N" prefix for its progress).
+            std::string xi;
+            for (int m = 0; m < wall->n_modes(); ++m) xi += fmt::format(" xi{}={:.6e}", m + 1, st.structure[m]);
+            fmt::print("step {}/{} t={:.6f}{} CL={:.6f} inner {} {:.1f}s\n", st.step, total,
+                       st.time * unit_s, xi, st.forces.CL, st.inner, st.seconds);
+            std::fflush(stdout);
+            return;
+          }
           if (st.step % std::max(1, up.steps_per_period / 8) != 0 && st.step != total) return;
           const real remain = st.seconds / st.step * (total - st.step);
           fmt::print(
@@ -188,11 +273,37 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
         });
   } catch (const DivergenceError&) {
     // The steps before the one that diverged; the last good checkpoint stays as it is.
-    write_file_atomic(out + "/history.csv", unsteady_history(solver.save_state().steps));
+    write_file_atomic(out + "/history.csv", history(solver.save_state().steps));
     throw;
   }
   save(solver);  // the end of the stage, or where it stopped
-  write_file_atomic(out + "/history.csv", unsteady_history(r.steps));
+  write_file_atomic(out + "/history.csv", history(r.steps));
+  if (aero) {
+    const AeroelasticConfig& a = c.aeroelastic;
+    nlohmann::json j = identify_response(r.steps, a.n_modes, ae->dt_seconds, a.identify_from,
+                                         a.omega_alpha);
+    j["vf"] = a.vf;
+    j["mach"] = c.flow.mach;
+    j["mass_ratio"] = a.mass_ratio;
+    j["omega_alpha"] = a.omega_alpha;
+    j["speed"] = ae->speed;
+    j["density"] = ae->scales.rho;
+    j["dt_seconds"] = ae->dt_seconds;
+    j["steps"] = r.steps.size();
+    j["modes_source"] = a.modes;
+    s["aeroelastic"] = j;
+    s["unsteady"] = true;
+    s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
+    s["unsteady_wall_seconds"] = r.seconds;
+    real inner = 0;
+    for (const auto& st : r.steps) inner += st.inner;
+    s["mean_inner_cycles"] = inner / std::max<std::size_t>(1, r.steps.size());
+    if (!quiet && j.contains("damping"))
+      fmt::print("aeroelastic: V_f = {}: damping {:.5f}, frequency {:.3f} Hz (omega/omega_alpha = {:.4f})\n",
+                 a.vf, j["damping"].get<double>(), j["freq_hz"].get<double>(),
+                 j["freq_ratio"].get<double>());
+    return stopped ? 128 + stopped : 0;
+  }
   const SurfaceHarmonics& hm = r.harmonics;
   std::string cp = "x,y,z,nx,ny,Cp_mean,Cp_re,Cp_im\n";
   for (std::size_t p = 0; p < hm.points.size() && p < hm.mean.size(); ++p)
@@ -285,6 +396,16 @@ int run_case(const RunOptions& o) {
     if (!o.quiet) fmt::print("stillgrid: restarting from {} after {}\n", ckpath, saved);
   }
   const std::string steady_csv = out + (c.time.enabled ? "/steady_history.csv" : "/history.csv");
+  // The structure's history columns of an aeroelastic case (as coupling::ModalWall names them).
+  std::vector<std::string> structure_columns;
+  double structure_unit_s = 0;
+  if (c.aeroelastic.enabled) {
+    const AeroelasticConfig& a = c.aeroelastic;
+    for (const char* what : {"xi", "xi_dot", "Q"})
+      for (int m = 1; m <= a.n_modes; ++m) structure_columns.push_back(what + std::to_string(m));
+    structure_unit_s = a.length_unit * c.flow.mach /
+                       (a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio));
+  }
   // A checkpoint of the run so far, and the history file up to it.
   auto save = [&](const SteadyResult& sr, const UnsteadySolver* us) {
     Checkpoint k;
@@ -302,7 +423,8 @@ int run_case(const RunOptions& o) {
     }
     write_checkpoint(ckpath, k);
     if (us) {
-      write_file_atomic(out + "/history.csv", unsteady_history(k.state.steps));
+      write_file_atomic(out + "/history.csv", unsteady_history(k.state.steps, structure_columns,
+                                                               structure_unit_s));
       saved = fmt::format("physical step {}", k.state.step);
     } else {
       write_history_csv(steady_csv, sr.history);

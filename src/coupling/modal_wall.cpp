@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/error.hpp"
 #include "solver/forces.hpp"
@@ -109,14 +107,13 @@ real ModalWall::update(const Level& fine, const FlowParams& fp) {
   r_prev_ = r;
   for (int m = 0; m < n; ++m) q_relaxed_[m] += omega_ * (q_[m] - q_relaxed_[m]);
   const structure::ModalState next = integrator_.solve(q_relaxed_);
+  // Converged when the force of this cycle would not move the structure: the unrelaxed residual
+  // (a small relaxed step says nothing when ω is small).
   double change = 0, size = 0;
   for (int m = 0; m < n; ++m) {
-    change = std::max(change, std::abs(next.xi[m] - estimate_.xi[m]));
+    change = std::max(change, std::abs(r[m]));
     size = std::max(size, std::abs(next.xi[m]));
   }
-  if (std::getenv("SG_DEBUG_COUPLING"))
-    std::fprintf(stderr, "update: Q %.4e %.4e omega %.3f -> xi %.6e %.6e\n", q_[0], q_[1], omega_,
-                 next.xi[0], next.xi[1]);
   estimate_ = next;
   return size > 0 ? change / size : change;
 }

@@ -63,7 +63,7 @@ class ModalWall final : public CoupledStructure {
   std::vector<real> q_;          // Q_i from the flow, last update [SI]
   std::vector<real> q_relaxed_;  // the relaxed force driving the structure
   std::vector<real> r_prev_;     // last residual of this step (Aitken)
-  static constexpr double kOmegaStart = 1.0, kOmegaMin = 0.05;
+  static constexpr double kOmegaStart = 1.0, kOmegaMin = 0.1;
   double omega_ = kOmegaStart;
 };
 

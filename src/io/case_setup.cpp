@@ -1,9 +1,13 @@
 #include "io/case_setup.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "core/error.hpp"
 #include "gridgen/airfoil.hpp"
+#include "gridgen/wing.hpp"
+#include "structure/plate.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
 #include "solver/operator.hpp"
@@ -43,6 +47,26 @@ Grid make_case_grid(const CaseConfig& c, std::string* source) {
     if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
     grid = gridgen::make_airfoil_cgrid(spec);
     src = fmt::format("{} (built-in NACA {} C grid)", c.file, g.airfoil);
+  } else if (g.type == "wing") {
+    gridgen::WingSpec spec;
+    spec.section = g.airfoil;
+    spec.root_chord = g.root_chord;
+    spec.tip_chord = g.tip_chord;
+    spec.semispan = g.semispan;
+    spec.sweep_quarter_chord_deg = g.sweep_deg;
+    spec.refinement = g.refinement;
+    spec.n_wake = g.n_wake > 0 ? g.n_wake : spec.n_wake;
+    spec.n_chord = g.ni - 2 * spec.n_wake;
+    spec.n_normal = g.nj;
+    spec.n_span = g.n_span;
+    spec.n_tip_closure = g.n_tip_closure;
+    spec.n_outboard = g.n_outboard;
+    spec.farfield = g.farfield;
+    spec.span_farfield = g.span_farfield;
+    spec.wall_spacing = g.wall_spacing;
+    if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+    grid = gridgen::make_wing_grid(spec);
+    src = fmt::format("{} (built-in {} wing C-H grid)", c.file, g.airfoil);
   } else {
     src = g.file;
     grid = g.type == "plot3d" ? read_plot3d(g.file) : read_cgns(g.file);
@@ -90,8 +114,57 @@ PrescribedMotion make_motion(const CaseConfig& c, const FlowParams& fp) {
 
 ReferenceValues make_reference(const CaseConfig& c) {
   ReferenceValues r = c.reference;
-  if (!c.reference_area_given) r.area = c.grid.type == "naca" ? c.grid.span : 1.0;
+  if (!c.reference_area_given)
+    r.area = c.grid.type == "naca"   ? c.grid.span
+             : c.grid.type == "wing" ? 0.5 * c.grid.semispan * (c.grid.root_chord + c.grid.tip_chord)
+                                     : 1.0;
   return r;
+}
+
+AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
+  const AeroelasticConfig& a = c.aeroelastic;
+  AeroelasticSetup s;
+  // The modal data, in the solver frame.
+  structure::ModalModel model;
+  if (a.modes == "plate") {
+    // The built-in plate model of the 445.6 wing, seen at an 11 × 11 grid of the planform.
+    structure::Agard445PlateSpec spec;
+    spec.n_modes = a.n_modes;
+    std::vector<Vec3> nodes;
+    const structure::Trapezoid& p = spec.planform;
+    for (int j = 0; j <= 10; ++j)
+      for (int i = 0; i <= 10; ++i) {
+        const double y = p.semispan * j / 10;
+        nodes.push_back({p.le_x(y) + p.chord(y) * i / 10, y, 0});
+      }
+    model = structure::agard445_modal_model(spec, nodes);
+  } else {
+    std::string dir = a.modes;
+    const std::string tag = "@reference/";
+    if (dir.rfind(tag, 0) == 0)
+      dir = std::string(STILLGRID_REFERENCE_DIR) + "/" + dir.substr(tag.size());
+    else if (!std::filesystem::path(dir).is_absolute())
+      dir = (std::filesystem::path(c.file).parent_path() / dir).string();
+    model = structure::read_modal(dir);
+  }
+  if (int(model.modes.size()) < a.n_modes)
+    input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes,
+                a.modes, model.modes.size());
+  model.modes.resize(a.n_modes);
+  if (a.zeta >= 0)
+    for (auto& m : model.modes) m.damping = a.zeta;
+  s.model = structure::to_frame(model, a.axes);
+  // The free stream of the flutter parameters, and the flow's units in SI.
+  s.speed = a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio);
+  s.scales.length = a.length_unit;
+  s.scales.rho = a.rho_mu / a.mass_ratio;
+  s.scales.a = s.speed / c.flow.mach;
+  s.dt_seconds = 2 * std::numbers::pi / a.omega_alpha / a.steps_per_cycle;
+  s.steps = std::max(1, int(std::lround(a.duration / s.dt_seconds)));
+  s.start.xi.assign(a.n_modes, 0.0);
+  s.start.xi_dot.assign(a.n_modes, 0.0);
+  s.start.xi_dot[a.initial_mode - 1] = a.initial_velocity;
+  return s;
 }
 
 }  // namespace sg

@@ -1,5 +1,6 @@
 // From a case configuration to a grid and solver parameters.
 #pragma once
+#include "coupling/modal_wall.hpp"
 #include "io/config.hpp"
 #include "mesh/grid.hpp"
 
@@ -16,5 +17,18 @@ PrescribedMotion make_motion(const CaseConfig& c, const FlowParams& fp);
 
 // Reference values, with the area defaulting to the slab span for built-in airfoil grids.
 ReferenceValues make_reference(const CaseConfig& c);
+
+// What an aeroelastic case needs besides the flow: the modal model in the solver frame, the SI
+// values of the flow's units, the physical step and the number of steps, the initial state.
+struct AeroelasticSetup {
+  structure::ModalModel model;
+  coupling::FlowScales scales;
+  double speed = 0;       // U∞ [m/s]
+  double dt_seconds = 0;  // physical step [s]
+  int steps = 0;
+  structure::ModalState start;
+  double dt() const { return dt_seconds / scales.time(); }  // in flow units
+};
+AeroelasticSetup make_aeroelastic(const CaseConfig& c);
 
 }  // namespace sg

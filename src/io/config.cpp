@@ -166,7 +166,7 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
 }
 
 constexpr const char* kSections[] = {"grid",      "flow",   "numerics", "solver", "multigrid",
-                                     "reference", "output", "time",     "motion", "wall"};
+                                     "reference", "output", "time",     "motion", "wall", "aeroelastic"};
 
 bool is_section(const std::string& name) {
   return std::any_of(std::begin(kSections), std::end(kSections),
@@ -182,7 +182,7 @@ const toml::table* sub(const toml::table& root, const char* name, const std::str
 
 void read_grid(const toml::table& root, GridConfig& g, const std::string& file) {
   Section s(sub(root, "grid", file), "grid", file);
-  s.read_choice("type", g.type, {"naca", "plot3d", "cgns"});
+  s.read_choice("type", g.type, {"naca", "wing", "plot3d", "cgns"});
   s.read("airfoil", g.airfoil);
   s.read("sharp_te", g.sharp_te);
   s.read("ni", g.ni, 8, 1 << 16);
@@ -192,6 +192,17 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
   s.read("wall_spacing", g.wall_spacing, 0.0, 0.1);
   s.read("span", g.span, 1e-6, 1e6);
   s.read("smoothing", g.smoothing, -1, 100000);
+  if (g.type == "wing") {
+    s.read("root_chord", g.root_chord, 1e-6, 1e6);
+    s.read("tip_chord", g.tip_chord, 1e-6, 1e6);
+    s.read("semispan", g.semispan, 1e-6, 1e6);
+    s.read("sweep_deg", g.sweep_deg, -60.0, 70.0);
+    s.read("n_span", g.n_span, 2, 1 << 14);
+    s.read("n_tip_closure", g.n_tip_closure, 1, 1 << 14);
+    s.read("n_outboard", g.n_outboard, 1, 1 << 14);
+    s.read("refinement", g.refinement, 0, 2);
+    s.read("span_farfield", g.span_farfield, 10.0, 1e4);
+  }
   s.read("file", g.file);
   s.mark("bc");
   if (s.has("bc")) {
@@ -216,7 +227,7 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
     }
   }
   s.finish();
-  if (g.type != "naca" && g.file.empty())
+  if (g.type != "naca" && g.type != "wing" && g.file.empty())
     input_error("{}: grid.type = \"{}\" needs grid.file", file, g.type);
   if (g.type == "naca" && g.n_wake * 2 >= g.ni)
     input_error(
@@ -343,7 +354,47 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
         method == "moving-grid" ? WallMethod::MovingGrid : WallMethod::Transpiration;
     s.finish();
   }
-  if (c.time.enabled && c.motion.reduced_frequency <= 0)
+  {
+    Section s(sub(root, "aeroelastic", source), "aeroelastic", source);
+    AeroelasticConfig& a = c.aeroelastic;
+    a.enabled = s.table() != nullptr;
+    c.resolved["aeroelastic"] = a.enabled ? "present" : "absent";
+    s.read("modes", a.modes);
+    std::vector<int> axes(a.axes.begin(), a.axes.end());
+    if (s.has("axes")) {
+      const toml::array* arr = s.table()->get("axes")->as_array();
+      axes.clear();
+      for (std::size_t i = 0; arr && i < arr->size(); ++i)
+        if (auto v = (*arr)[i].value<int64_t>()) axes.push_back(int(*v));
+      std::vector<int> sorted = axes;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted != std::vector<int>{0, 1, 2})
+        input_error("{}: aeroelastic.axes: expected a permutation of [0, 1, 2]", source);
+      for (int d = 0; d < 3; ++d) a.axes[d] = axes[d];
+    }
+    s.mark("axes");
+    c.resolved["aeroelastic.axes"] = fmt::format("[{}, {}, {}]", a.axes[0], a.axes[1], a.axes[2]);
+    s.read("n_modes", a.n_modes, 1, 100);
+    s.read("mass_ratio", a.mass_ratio, 1e-3, 1e6);
+    s.read("vf", a.vf, 1e-4, 100.0);
+    s.read("b_s", a.b_s, 1e-6, 1e6);
+    s.read("omega_alpha", a.omega_alpha, 1e-6, 1e9);
+    s.read("rho_mu", a.rho_mu, 1e-9, 1e9);
+    s.read("length_unit", a.length_unit, 1e-9, 1e9);
+    s.read("zeta", a.zeta, -1.0, 1.0);
+    s.read("initial_mode", a.initial_mode, 1, 100);
+    s.read("initial_velocity", a.initial_velocity, -1e6, 1e6);
+    s.read("steps_per_cycle", a.steps_per_cycle, 4, 100000);
+    s.read("duration", a.duration, 1e-9, 1e6);
+    s.read("identify_from", a.identify_from, 0.0, 0.9);
+    s.finish();
+    if (a.enabled && !c.time.enabled)
+      input_error("{}: [aeroelastic] needs a [time] section (inner iterations)", source);
+    if (a.enabled && a.initial_mode > a.n_modes)
+      input_error("{}: aeroelastic.initial_mode = {}: expected at most aeroelastic.n_modes = {}",
+                  source, a.initial_mode, a.n_modes);
+  }
+  if (c.time.enabled && !c.aeroelastic.enabled && c.motion.reduced_frequency <= 0)
     input_error("{}: motion.reduced_frequency must be > 0 for an unsteady case ([time] present)",
                 source);
   c.time.params.alpha_mean_deg = c.flow.alpha_deg;

@@ -20,7 +20,7 @@ struct BcSpec {      // for grid files without boundary conditions (Plot3D)
 };
 
 struct GridConfig {
-  std::string type = "naca";  // naca (built-in C grid) | plot3d | cgns
+  std::string type = "naca";  // naca (built-in C grid) | wing (built-in C-H grid) | plot3d | cgns
   // built-in airfoil C grid
   std::string airfoil = "0012";
   bool sharp_te = true;
@@ -31,6 +31,12 @@ struct GridConfig {
   double wall_spacing = 0;
   double span = 1;
   int smoothing = -1;  // elliptic smoothing sweeps; −1: generator default
+  // built-in wing C-H grid (gridgen/wing.hpp; ni, nj, n_wake, farfield, wall_spacing, smoothing
+  // and airfoil as above, ni = chord cells + both wake branches)
+  double root_chord = 0.5587, tip_chord = 0.3682, semispan = 0.762;  // m
+  double sweep_deg = 45;  // quarter-chord sweep
+  int n_span = 16, n_tip_closure = 4, n_outboard = 8, refinement = 0;
+  double span_farfield = 10;  // root chords beyond the tip
   // grid files
   std::string file;
   std::vector<BcSpec> bc;
@@ -74,6 +80,28 @@ struct MotionConfig {
   double mode_phase_deg = 0;
 };
 
+// [aeroelastic]: the wall moves with a modal structure (DESIGN.md §4); the flutter parameters
+// give the free stream in SI units: U∞ = V_f b_s ω_α √μ, ρ∞ = (ρμ)/μ, a∞ = U∞/M.
+struct AeroelasticConfig {
+  bool enabled = false;
+  std::string modes = "plate";  // modal directory (docs/structure.md; "@reference/..." is the
+                                // shared reference data), or "plate": the built-in plate model
+  std::array<int, 3> axes{0, 2, 1};  // solver axis d = file axis axes[d] (file: x, span, normal)
+  int n_modes = 4;                   // the first n modes of the data
+  double mass_ratio = 225.82;        // μ
+  double vf = 0.3;                   // speed index V_f
+  double b_s = 0.27935;              // reference semichord [m]
+  double omega_alpha = 239.3;        // reference frequency [rad/s]
+  double rho_mu = 14.315;            // ρ∞ μ [kg/m³]
+  double length_unit = 1;            // metres per grid unit
+  double zeta = -1;                  // structural damping of every mode; −1: as in the data
+  int initial_mode = 1;              // the mode given the initial velocity ...
+  double initial_velocity = 1e-3;    // ... ξ' (0) [√kg/s for mass-normalised shapes]
+  int steps_per_cycle = 40;          // physical steps per 2π/ω_α
+  double duration = 0.25;            // simulated time [s]
+  double identify_from = 0.3;        // fraction of the record skipped before identification
+};
+
 struct CaseConfig {
   std::string file;  // the case.toml path
   std::string name;
@@ -88,6 +116,7 @@ struct CaseConfig {
   OutputConfig output;
   TimeConfig time;
   MotionConfig motion;
+  AeroelasticConfig aeroelastic;
   // Every key read, as "section.key" (grid.bc[1].face, ...), with its final value in TOML-like
   // syntax: the fully resolved settings, defaults included.
   std::map<std::string, std::string> resolved;
