@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/bench.hpp"
+#include "app/flutter.hpp"
 #include "app/run.hpp"
 #include "core/error.hpp"
 
@@ -29,10 +30,13 @@ int main(int argc, char** argv) {
   bench->add_flag("--kernels", bo.kernels,
                   "Google Benchmark kernel suite; other arguments go to it");
   bench->allow_extras();
+  sg::app::FlutterOptions fo;
+  auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return sg::app::run_case(ro);
+    if (*flutter) return sg::app::run_flutter(fo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
       return sg::app::run_bench(bo);

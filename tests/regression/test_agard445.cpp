@@ -1,0 +1,83 @@
+// AGARD 445.6 at M = 0.96 (cases/agard445, default grid): the steady start and three coupled
+// steps of each wall method with the reference modes, against stored values. The tolerances are
+// far above round-off and far below a change of the method (an error in the modal transfer, the
+// units or the coupling moves ξ by percent).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "coupling/modal_wall.hpp"
+#include "io/case_setup.hpp"
+
+using namespace sg;
+
+namespace {
+
+struct Start {
+  CaseConfig c;
+  Grid grid;
+  FlowParams fp;
+  ReferenceValues ref;
+  std::optional<Multigrid> steady;
+};
+
+// The converged steady flow of the case (shared by both tests).
+Start& start() {
+  static Start s = [] {
+    Start st;
+    st.c = load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445");
+    st.grid = make_case_grid(st.c);
+    st.fp = make_flow_params(st.c);
+    st.ref = make_reference(st.c);
+    st.steady.emplace(st.grid, "agard445", st.fp, st.c.rk,
+                      MultigridParams{st.c.multigrid.levels, 2});
+    st.steady->set_reference(st.ref);
+    const SteadyResult sr = run_steady(
+        st.steady->fine(), st.fp, st.ref, st.c.steady, [&] { return st.steady->cycle(); },
+        nullptr);
+    EXPECT_TRUE(sr.converged);
+    return st;
+  }();
+  return s;
+}
+
+std::vector<real> three_steps(WallMethod method) {
+  Start& st = start();
+  Multigrid mg = *st.steady;
+  const AeroelasticSetup ae = make_aeroelastic(st.c);
+  structure::TpsOptions tps;
+  tps.plane_axes = {0, 2};
+  coupling::ModalWall wall(ae.model, st.grid, mg.fine(), ae.scales, ae.start, tps);
+  UnsteadyParams up = st.c.time.params;
+  up.method = method;
+  up.dt = ae.dt();
+  UnsteadySolver s(mg, st.grid, st.fp, st.ref, wall, up);
+  for (int n = 0; n < 3; ++n) s.step();
+  std::vector<real> xi = wall.integrator().state().xi;
+  std::printf("xi after 3 steps: %.10e %.10e %.10e %.10e\n", xi[0], xi[1], xi[2], xi[3]);
+  return xi;
+}
+
+bool have_reference() {
+  return std::filesystem::exists(std::string(STILLGRID_REFERENCE_DIR) +
+                                 "/agard445_modes/mode1.csv");
+}
+
+}  // namespace
+
+// Stored from the first run of this test (2026-12-15): the two methods agree on ξ₁ to 0.12 %.
+TEST(Agard445, ThreeCoupledStepsTranspiration) {
+  if (!have_reference()) GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
+  const std::vector<real> xi = three_steps(WallMethod::Transpiration);
+  const real stored[4] = {4.4602046335e-05, -5.6848130993e-07, 1.2961573472e-06, 1.1201738818e-07};
+  for (int m = 0; m < 4; ++m) EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0])) << m;
+}
+
+TEST(Agard445, ThreeCoupledStepsMovingGrid) {
+  if (!have_reference()) GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
+  const std::vector<real> xi = three_steps(WallMethod::MovingGrid);
+  const real stored[4] = {4.4654976396e-05, -7.3047843386e-07, 1.3339837873e-06, 1.5062079732e-07};
+  for (int m = 0; m < 4; ++m) EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0])) << m;
+}
