@@ -124,6 +124,51 @@ void ModalWall::end_step() {
   omega_ = std::min(omega_, kOmegaStart);
 }
 
+// Layout: t, Δt_prev, steps, ξ^n, ξ'^n, ξ^{n−1}, ξ'^{n−1}, Q^n (the integrator's history), then
+// Q (last loads), Q* (relaxed force) and ω; n values per vector.
+std::vector<real> ModalWall::save() const {
+  const structure::ModalHistory h = integrator_.save();
+  std::vector<real> s{h.t, h.dt_prev, real(h.steps)};
+  const int n = n_modes();
+  auto put = [&](const std::vector<double>& v) {
+    for (int m = 0; m < n; ++m) s.push_back(m < int(v.size()) ? v[m] : 0.0);
+  };
+  for (const auto* v : {&h.now.xi, &h.now.xi_dot, &h.prev.xi, &h.prev.xi_dot, &h.q, &q_,
+                        &q_relaxed_})
+    put(*v);
+  s.push_back(q_relaxed_.empty() ? 0.0 : 1.0);
+  s.push_back(omega_);
+  return s;
+}
+
+void ModalWall::restore(const std::vector<real>& s) {
+  const int n = n_modes();
+  if (int(s.size()) != 3 + 7 * n + 2)
+    input_error("restart: the checkpoint's structural state has {} values, expected {} for {} modes",
+                s.size(), 3 + 7 * n + 2, n);
+  structure::ModalHistory h;
+  h.t = s[0];
+  h.dt_prev = s[1];
+  h.steps = long(s[2]);
+  std::size_t k = 3;
+  auto get = [&](std::vector<double>& v) {
+    v.assign(s.begin() + k, s.begin() + k + n);
+    k += n;
+  };
+  get(h.now.xi);
+  get(h.now.xi_dot);
+  get(h.prev.xi);
+  get(h.prev.xi_dot);
+  get(h.q);
+  get(q_);
+  get(q_relaxed_);
+  if (s[k] == 0) q_relaxed_.clear();
+  omega_ = s[k + 1];
+  integrator_.restore(h);
+  estimate_ = integrator_.state();
+  r_prev_.clear();
+}
+
 std::vector<real> ModalWall::record() const {
   std::vector<real> r = integrator_.state().xi;
   r.insert(r.end(), integrator_.state().xi_dot.begin(), integrator_.state().xi_dot.end());

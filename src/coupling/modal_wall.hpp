@@ -37,6 +37,8 @@ class ModalWall final : public CoupledStructure {
   void end_step() override;
   std::vector<real> record() const override;
   std::vector<std::string> record_names() const override;
+  std::vector<real> save() const override;
+  void restore(const std::vector<real>& state) override;
 
   int n_modes() const { return integrator_.n_modes(); }
   const structure::ModalState& estimate() const { return estimate_; }

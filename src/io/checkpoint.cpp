@@ -209,6 +209,7 @@ void write_state(Out& o, const UnsteadyState& s) {
     o.str(p.patch);
   }
   for (const auto* v : {&h.mean, &h.re, &h.im, &s.sum_mean, &s.sum_re, &s.sum_im}) o.reals(*v);
+  o.reals(s.structure);
 }
 
 UnsteadyState read_state(In& in) {
@@ -252,6 +253,7 @@ UnsteadyState read_state(In& in) {
     p.patch = in.str();
   }
   for (auto* v : {&h.mean, &h.re, &h.im, &s.sum_mean, &s.sum_re, &s.sum_im}) *v = in.reals();
+  s.structure = in.reals();
   return s;
 }
 

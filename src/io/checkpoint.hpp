@@ -15,7 +15,7 @@ namespace sg {
 
 // Format version; a reader accepts only its own. Adding a field (e.g. a structural state in
 // UnsteadyState) means a new version, written and read in write_checkpoint/read_checkpoint.
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the coupled structure's state
 
 struct Checkpoint {
   std::string settings;         // restart_settings() of the case that wrote it

@@ -247,12 +247,12 @@ UnsteadyState UnsteadySolver::save_state() const {
   s.sum_mean = sum_mean_;
   s.sum_re = sum_re_;
   s.sum_im = sum_im_;
+  if (structure_) s.structure = structure_->save();
   return s;
 }
 
 void UnsteadySolver::restore_state(const UnsteadyState& s) {
-  // A coupled structure's state is not part of UnsteadyState yet.
-  if (structure_) input_error("restart: a run with a coupled structure cannot be restored yet");
+  if (structure_) structure_->restore(s.structure);
   const std::size_t nb = mg_.fine().blocks.size();
   SG_ASSERT(s.Wn.size() == nb && s.Wnm1.size() == nb && s.Vn.size() == nb && s.Vnm1.size() == nb &&
             s.dV.size() == nb);

@@ -48,6 +48,9 @@ class CoupledStructure {
   // The state to record per step (e.g. generalised coordinates), and its column names.
   virtual std::vector<real> record() const = 0;
   virtual std::vector<std::string> record_names() const = 0;
+  // Everything needed to continue bit for bit after the last accepted step (checkpoints).
+  virtual std::vector<real> save() const = 0;
+  virtual void restore(const std::vector<real>& state) = 0;
 };
 
 struct StepRecord {
@@ -91,6 +94,7 @@ struct UnsteadyState {
   bool periodic = false;
   SurfaceHarmonics harmonics;                  // of the last complete period; points: mean wall
   std::vector<real> sum_mean, sum_re, sum_im;  // Fourier sums of the period under way
+  std::vector<real> structure;  // CoupledStructure::save(), empty without one
 };
 
 // The grid at time t for the moving-grid method (default: moved_grid of the prescribed motion).
