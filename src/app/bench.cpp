@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "io/case_setup.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
 #include "solver/multigrid.hpp"
@@ -536,6 +537,62 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
 
 }  // namespace
 
+// Cost of one physical step of each wall method on the CT5 case (cases/naca0012_ct5: its grid,
+// multigrid and inner-iteration settings), in one run: from the same partly converged steady
+// flow, `steps` steps of each method with a fixed number of inner W-cycles, so the two differ
+// only by the work outside the cycles (moving grid: new grid, metrics, swept volumes and coarse
+// levels every step; transpiration: the wall arrays).
+nlohmann::json time_unsteady_methods(int steps, int inner) {
+  const CaseConfig c = load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/naca0012_ct5");
+  const Grid grid = make_case_grid(c);
+  const FlowParams fp = make_flow_params(c);
+  const ReferenceValues ref = make_reference(c);
+  const PrescribedMotion motion = make_motion(c, fp);
+  const MultigridParams mp{c.multigrid.levels, c.multigrid.cycle == "W" ? 2 : 1};
+  Multigrid start(grid, "ct5", fp, c.rk, mp);
+  start.set_reference(ref);
+  for (int n = 0; n < 100; ++n) start.cycle();
+  nlohmann::json j{{"case", "naca0012_ct5"},
+                   {"cells", grid.cell_count()},
+                   {"steps_timed", steps},
+                   {"inner_cycles_per_step", inner},
+                   {"steps_per_period", c.time.params.steps_per_period}};
+  double wcycle = 0;
+  for (auto method : {WallMethod::MovingGrid, WallMethod::Transpiration}) {
+    Multigrid mg = start;
+    UnsteadyParams up = c.time.params;
+    up.method = method;
+    up.inner_cycles = inner;
+    up.inner_drop = 99;  // exactly `inner` cycles per step
+    up.force_tol = 0;
+    UnsteadySolver s(mg, grid, fp, ref, motion, up);
+    s.step();  // the first (BDF1) step, untimed
+    const double cpu0 = thread_cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int n = 0; n < steps; ++n) s.step();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = thread_cpu_seconds() - cpu0;
+    const std::string key = method == WallMethod::MovingGrid ? "moving_grid" : "transpiration";
+    j[key] = {{"seconds_per_step", wall / steps},
+              {"seconds_per_period", wall / steps * up.steps_per_period},
+              {"main_thread_cpu_seconds_per_step", cpu / steps}};
+    if (wcycle == 0) {
+      const auto w0 = std::chrono::steady_clock::now();
+      for (int n = 0; n < 5; ++n) mg.cycle();
+      wcycle = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / 5;
+    }
+  }
+  j["wcycle_seconds"] = wcycle;
+  for (const char* key : {"moving_grid", "transpiration"})
+    j[key]["outside_cycles_seconds_per_step"] =
+        j[key]["seconds_per_step"].get<double>() - inner * wcycle;
+  j["note"] =
+      "same start, same grid and time step, fixed inner W-cycles per step; seconds_per_period = "
+      "48 such steps (the case's own inner stop averages about 11 cycles per step for both)";
+  return j;
+}
+
 int run_bench(const BenchOptions& o) {
   const int all = par::threads();
   const int n = o.cells > 0 ? o.cells : (o.kernels ? 64 : 100);
@@ -658,8 +715,23 @@ int run_bench(const BenchOptions& o) {
       {"flop_rule", "+ - * / sqrt abs max pow counted as one flop each"},
       {"loops", loops}};
 
+  fmt::print("stillgrid bench: one CT5 physical step of each wall method ...\n");
+  std::fflush(stdout);
+  j["unsteady_methods"] = time_unsteady_methods(6, 10);
+
   fmt::print("\n");
   print_table(j, model);
+  {
+    const auto& u = j["unsteady_methods"];
+    fmt::print("CT5 ({} cells), {} inner W-cycles per step, {} threads:\n", u["cells"].get<long>(),
+               u["inner_cycles_per_step"].get<int>(), all);
+    for (const char* key : {"moving_grid", "transpiration"})
+      fmt::print(
+          "  {:<14} {:7.4f} s per step ({:.4f} s outside the cycles), {:6.2f} s per period\n", key,
+          u[key]["seconds_per_step"].get<double>(),
+          u[key]["outside_cycles_seconds_per_step"].get<double>(),
+          u[key]["seconds_per_period"].get<double>());
+  }
   if (state != "ok") fmt::print(stderr, "stillgrid bench: warning: {}\n", state);
   if (!o.json.empty()) {
     const auto dir = std::filesystem::path(o.json).parent_path();

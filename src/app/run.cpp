@@ -16,8 +16,8 @@
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
-#include "structure/identify.hpp"
 #include "solver/multigrid.hpp"
+#include "structure/identify.hpp"
 
 namespace sg::app {
 
@@ -161,7 +161,8 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
         e["zeta"] = fit[0].zeta;
         e["freq_hz"] = fit[0].damped_freq_hz;
         e["amplitude"] = fit[0].amplitude;
-        if (fit.size() > 1) e["second"] = {{"zeta", fit[1].zeta}, {"freq_hz", fit[1].damped_freq_hz}};
+        if (fit.size() > 1)
+          e["second"] = {{"zeta", fit[1].zeta}, {"freq_hz", fit[1].damped_freq_hz}};
       }
     } catch (const std::exception& ex) {
       e["error"] = ex.what();
@@ -214,8 +215,8 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
         "aeroelastic: {} method, V_f = {}, mu = {}, U = {:.2f} m/s, rho = {:.5f} kg/m3, "
         "{} modes, dt = {:.4g} s ({:.4g} flow units), {} steps ({} s)\n",
         up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration", c.aeroelastic.vf,
-        c.aeroelastic.mass_ratio, ae->speed, ae->scales.rho, c.aeroelastic.n_modes,
-        ae->dt_seconds, up.dt, ae->steps, c.aeroelastic.duration);
+        c.aeroelastic.mass_ratio, ae->speed, ae->scales.rho, c.aeroelastic.n_modes, ae->dt_seconds,
+        up.dt, ae->steps, c.aeroelastic.duration);
   else if (!quiet)
     fmt::print(
         "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
@@ -243,7 +244,8 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
           if (aero) {
             // One line per step (stillgrid flutter reads the "step n/N" prefix for its progress).
             std::string xi;
-            for (int m = 0; m < wall->n_modes(); ++m) xi += fmt::format(" xi{}={:.6e}", m + 1, st.structure[m]);
+            for (int m = 0; m < wall->n_modes(); ++m)
+              xi += fmt::format(" xi{}={:.6e}", m + 1, st.structure[m]);
             fmt::print("step {}/{} t={:.6f}{} CL={:.6f} inner {} {:.1f}s\n", st.step, total,
                        st.time * unit_s, xi, st.forces.CL, st.inner, st.seconds);
             std::fflush(stdout);
@@ -280,8 +282,8 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
   write_file_atomic(out + "/history.csv", history(r.steps));
   if (aero) {
     const AeroelasticConfig& a = c.aeroelastic;
-    nlohmann::json j = identify_response(r.steps, a.n_modes, ae->dt_seconds, a.identify_from,
-                                         a.omega_alpha);
+    nlohmann::json j =
+        identify_response(r.steps, a.n_modes, ae->dt_seconds, a.identify_from, a.omega_alpha);
     j["vf"] = a.vf;
     j["mach"] = c.flow.mach;
     j["mass_ratio"] = a.mass_ratio;
@@ -299,9 +301,11 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     for (const auto& st : r.steps) inner += st.inner;
     s["mean_inner_cycles"] = inner / std::max<std::size_t>(1, r.steps.size());
     if (!quiet && j.contains("damping"))
-      fmt::print("aeroelastic: V_f = {}: damping {:.5f}, frequency {:.3f} Hz (omega/omega_alpha = {:.4f})\n",
-                 a.vf, j["damping"].get<double>(), j["freq_hz"].get<double>(),
-                 j["freq_ratio"].get<double>());
+      fmt::print(
+          "aeroelastic: V_f = {}: damping {:.5f}, frequency {:.3f} Hz (omega/omega_alpha = "
+          "{:.4f})\n",
+          a.vf, j["damping"].get<double>(), j["freq_hz"].get<double>(),
+          j["freq_ratio"].get<double>());
     return stopped ? 128 + stopped : 0;
   }
   const SurfaceHarmonics& hm = r.harmonics;
@@ -403,8 +407,8 @@ int run_case(const RunOptions& o) {
     const AeroelasticConfig& a = c.aeroelastic;
     for (const char* what : {"xi", "xi_dot", "Q"})
       for (int m = 1; m <= a.n_modes; ++m) structure_columns.push_back(what + std::to_string(m));
-    structure_unit_s = a.length_unit * c.flow.mach /
-                       (a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio));
+    structure_unit_s =
+        a.length_unit * c.flow.mach / (a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio));
   }
   // A checkpoint of the run so far, and the history file up to it.
   auto save = [&](const SteadyResult& sr, const UnsteadySolver* us) {
@@ -423,8 +427,8 @@ int run_case(const RunOptions& o) {
     }
     write_checkpoint(ckpath, k);
     if (us) {
-      write_file_atomic(out + "/history.csv", unsteady_history(k.state.steps, structure_columns,
-                                                               structure_unit_s));
+      write_file_atomic(out + "/history.csv",
+                        unsteady_history(k.state.steps, structure_columns, structure_unit_s));
       saved = fmt::format("physical step {}", k.state.step);
     } else {
       write_history_csv(steady_csv, sr.history);

@@ -10,7 +10,9 @@
 namespace sg::coupling {
 
 std::size_t ModalWall::Vec3Hash::operator()(const Vec3& v) const {
-  const auto h = [](double x) { return std::hash<std::uint64_t>{}(std::bit_cast<std::uint64_t>(x)); };
+  const auto h = [](double x) {
+    return std::hash<std::uint64_t>{}(std::bit_cast<std::uint64_t>(x));
+  };
   return h(v.x) ^ (h(v.y) * 0x9e3779b97f4a7c15ULL) ^ (h(v.z) * 0xc2b2ae3d27d4eb4fULL);
 }
 
@@ -133,8 +135,8 @@ std::vector<real> ModalWall::save() const {
   auto put = [&](const std::vector<double>& v) {
     for (int m = 0; m < n; ++m) s.push_back(m < int(v.size()) ? v[m] : 0.0);
   };
-  for (const auto* v : {&h.now.xi, &h.now.xi_dot, &h.prev.xi, &h.prev.xi_dot, &h.q, &q_,
-                        &q_relaxed_})
+  for (const auto* v :
+       {&h.now.xi, &h.now.xi_dot, &h.prev.xi, &h.prev.xi_dot, &h.q, &q_, &q_relaxed_})
     put(*v);
   s.push_back(q_relaxed_.empty() ? 0.0 : 1.0);
   s.push_back(omega_);
@@ -144,8 +146,9 @@ std::vector<real> ModalWall::save() const {
 void ModalWall::restore(const std::vector<real>& s) {
   const int n = n_modes();
   if (int(s.size()) != 3 + 7 * n + 2)
-    input_error("restart: the checkpoint's structural state has {} values, expected {} for {} modes",
-                s.size(), 3 + 7 * n + 2, n);
+    input_error(
+        "restart: the checkpoint's structural state has {} values, expected {} for {} modes",
+        s.size(), 3 + 7 * n + 2, n);
   structure::ModalHistory h;
   h.t = s[0];
   h.dt_prev = s[1];

@@ -59,8 +59,9 @@ class ModalWall final : public CoupledStructure {
   };
   structure::ModalIntegrator integrator_;
   FlowScales scales_;
-  std::unordered_map<Vec3, std::vector<Vec3>, Vec3Hash, Vec3Equal> phi_nodes_;  // grid units per unit ξ
-  std::vector<std::vector<Vec3>> phi_faces_;                        // [mode][face], metres
+  std::unordered_map<Vec3, std::vector<Vec3>, Vec3Hash, Vec3Equal>
+      phi_nodes_;                             // grid units per unit ξ
+  std::vector<std::vector<Vec3>> phi_faces_;  // [mode][face], metres
   structure::ModalState estimate_;
   std::vector<real> q_;          // Q_i from the flow, last update [SI]
   std::vector<real> q_relaxed_;  // the relaxed force driving the structure

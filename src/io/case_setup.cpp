@@ -7,10 +7,10 @@
 #include "core/error.hpp"
 #include "gridgen/airfoil.hpp"
 #include "gridgen/wing.hpp"
-#include "structure/plate.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
 #include "solver/operator.hpp"
+#include "structure/plate.hpp"
 
 namespace sg {
 
@@ -115,9 +115,10 @@ PrescribedMotion make_motion(const CaseConfig& c, const FlowParams& fp) {
 ReferenceValues make_reference(const CaseConfig& c) {
   ReferenceValues r = c.reference;
   if (!c.reference_area_given)
-    r.area = c.grid.type == "naca"   ? c.grid.span
-             : c.grid.type == "wing" ? 0.5 * c.grid.semispan * (c.grid.root_chord + c.grid.tip_chord)
-                                     : 1.0;
+    r.area = c.grid.type == "naca" ? c.grid.span
+             : c.grid.type == "wing"
+                 ? 0.5 * c.grid.semispan * (c.grid.root_chord + c.grid.tip_chord)
+                 : 1.0;
   return r;
 }
 
@@ -148,8 +149,8 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
     model = structure::read_modal(dir);
   }
   if (int(model.modes.size()) < a.n_modes)
-    input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes,
-                a.modes, model.modes.size());
+    input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes, a.modes,
+                model.modes.size());
   model.modes.resize(a.n_modes);
   if (a.zeta >= 0)
     for (auto& m : model.modes) m.damping = a.zeta;

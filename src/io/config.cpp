@@ -165,8 +165,9 @@ void apply_override(toml::table& root, const std::string& ov, const std::string&
   t->insert_or_assign(path.substr(dot + 1), *parsed.get("v"));
 }
 
-constexpr const char* kSections[] = {"grid",      "flow",   "numerics", "solver", "multigrid",
-                                     "reference", "output", "time",     "motion", "wall", "aeroelastic"};
+constexpr const char* kSections[] = {"grid",      "flow",      "numerics",   "solver",
+                                     "multigrid", "reference", "output",     "time",
+                                     "motion",    "wall",      "aeroelastic"};
 
 bool is_section(const std::string& name) {
   return std::any_of(std::begin(kSections), std::end(kSections),

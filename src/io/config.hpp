@@ -34,7 +34,7 @@ struct GridConfig {
   // built-in wing C-H grid (gridgen/wing.hpp; ni, nj, n_wake, farfield, wall_spacing, smoothing
   // and airfoil as above, ni = chord cells + both wake branches)
   double root_chord = 0.5587, tip_chord = 0.3682, semispan = 0.762;  // m
-  double sweep_deg = 45;  // quarter-chord sweep
+  double sweep_deg = 45;                                             // quarter-chord sweep
   int n_span = 16, n_tip_closure = 4, n_outboard = 8, refinement = 0;
   double span_farfield = 10;  // root chords beyond the tip
   // grid files
@@ -84,8 +84,8 @@ struct MotionConfig {
 // give the free stream in SI units: U∞ = V_f b_s ω_α √μ, ρ∞ = (ρμ)/μ, a∞ = U∞/M.
 struct AeroelasticConfig {
   bool enabled = false;
-  std::string modes = "plate";  // modal directory (docs/structure.md; "@reference/..." is the
-                                // shared reference data), or "plate": the built-in plate model
+  std::string modes = "plate";       // modal directory (docs/structure.md; "@reference/..." is the
+                                     // shared reference data), or "plate": the built-in plate model
   std::array<int, 3> axes{0, 2, 1};  // solver axis d = file axis axes[d] (file: x, span, normal)
   int n_modes = 4;                   // the first n modes of the data
   double mass_ratio = 225.82;        // μ

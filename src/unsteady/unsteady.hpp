@@ -18,14 +18,14 @@ enum class WallMethod { MovingGrid, Transpiration };
 struct UnsteadyParams {
   WallMethod method = WallMethod::MovingGrid;
   int steps_per_period = 32;
-  int periods = 3;          // the most periods to run
-  real periodic_tol = 0;    // stop once max|CL(t) − CL(t − T)| over a period < tol × CL amplitude
-  int inner_cycles = 40;    // cap on pseudo-time cycles per physical step
-  real inner_drop = 3;      // stop the inner iterations after this many orders ...
-  real force_tol = 1e-6;    // ... or when |ΔCL| and |ΔCM| between inner cycles fall below this
-  real alpha_mean_deg = 0;  // the free-stream incidence (for the α(t) history)
-  real dt = 0;              // physical step; 0 = one period of the motion / steps_per_period
-  int max_steps = 0;        // steps to run when > 0 (instead of periods × steps_per_period)
+  int periods = 3;        // the most periods to run
+  real periodic_tol = 0;  // stop once max|CL(t) − CL(t − T)| over a period < tol × CL amplitude
+  int inner_cycles = 40;      // cap on pseudo-time cycles per physical step
+  real inner_drop = 3;        // stop the inner iterations after this many orders ...
+  real force_tol = 1e-6;      // ... or when |ΔCL| and |ΔCM| between inner cycles fall below this
+  real alpha_mean_deg = 0;    // the free-stream incidence (for the α(t) history)
+  real dt = 0;                // physical step; 0 = one period of the motion / steps_per_period
+  int max_steps = 0;          // steps to run when > 0 (instead of periods × steps_per_period)
   real structure_tol = 1e-6;  // with a coupled structure: the inner iterations also need the
                               // change of its state between cycles below this (relative)
 };
@@ -94,7 +94,7 @@ struct UnsteadyState {
   bool periodic = false;
   SurfaceHarmonics harmonics;                  // of the last complete period; points: mean wall
   std::vector<real> sum_mean, sum_re, sum_im;  // Fourier sums of the period under way
-  std::vector<real> structure;  // CoupledStructure::save(), empty without one
+  std::vector<real> structure;                 // CoupledStructure::save(), empty without one
 };
 
 // The grid at time t for the moving-grid method (default: moved_grid of the prescribed motion).
@@ -147,10 +147,10 @@ class UnsteadySolver {
   PrescribedMotion motion_;
   UnsteadyParams up_;
   real dt_ = 0;
-  int n_ = 0;                                         // completed steps
-  std::vector<Field> Wn_, Wnm1_;                      // fine-level states at t_n, t_{n−1}
-  std::vector<std::vector<real>> Vn_, Vnm1_;          // fine-level volumes at t_n, t_{n−1}
-  std::vector<std::array<std::vector<real>, 3>> dV_;  // face swept volumes t_{n−1} → t_n
+  int n_ = 0;                                             // completed steps
+  std::vector<Field> Wn_, Wnm1_;                          // fine-level states at t_n, t_{n−1}
+  std::vector<std::vector<real>> Vn_, Vnm1_;              // fine-level volumes at t_n, t_{n−1}
+  std::vector<std::array<std::vector<real>, 3>> dV_;      // face swept volumes t_{n−1} → t_n
   std::vector<std::array<std::vector<real>, 3>> dVnext_;  // and t_n → t_{n+1}
   GridAtTime grid_at_;
   CoupledStructure* structure_ = nullptr;

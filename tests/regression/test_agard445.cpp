@@ -35,8 +35,7 @@ Start& start() {
                       MultigridParams{st.c.multigrid.levels, 2});
     st.steady->set_reference(st.ref);
     const SteadyResult sr = run_steady(
-        st.steady->fine(), st.fp, st.ref, st.c.steady, [&] { return st.steady->cycle(); },
-        nullptr);
+        st.steady->fine(), st.fp, st.ref, st.c.steady, [&] { return st.steady->cycle(); }, nullptr);
     EXPECT_TRUE(sr.converged);
     return st;
   }();

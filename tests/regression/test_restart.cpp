@@ -336,3 +336,31 @@ TEST_F(Restart, BadRestartsAreRefusedWithOneLine) {
   EXPECT_EQ(summary(dir)["cycles"], 50);
   EXPECT_EQ(rows(dir + "/history.csv").size(), 51u);
 }
+
+TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
+  // AGARD 445.6 with the built-in plate modes (no reference data needed) on a coarse wing grid:
+  // the structure's BDF2 history, relaxed force and Aitken factor are in the checkpoint.
+  const std::string agard = std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445";
+  const std::vector<std::string> sets = {"aeroelastic.modes=plate",
+                                         "grid.ni=48",
+                                         "grid.n_wake=8",
+                                         "grid.nj=8",
+                                         "grid.n_span=4",
+                                         "grid.n_outboard=4",
+                                         "multigrid.levels=2",
+                                         "solver.max_cycles=60",
+                                         "solver.residual_drop=3",
+                                         "aeroelastic.duration=0.01",
+                                         "output.checkpoint_every=20"};
+  const std::string ref = path("ref"), dir = path("run");
+  ASSERT_EQ(run(agard, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  kill_after(agard, sets, {"-q", "-o", dir}, dir + "/history.csv", random_ms(0, 300),
+             path("kill.log"));
+  const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
+  ASSERT_TRUE(ck.unsteady);
+  EXPECT_FALSE(ck.state.structure.empty());
+  std::printf("  restarting after physical step %d\n", ck.state.step);
+  ASSERT_EQ(run(agard, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
+      << slurp(path("restart.log"));
+  expect_same_results(ref, dir, {"steady_history.csv", "history.csv"});
+}
