@@ -33,10 +33,13 @@ def read_history(path):
         return None
     if not rows or "time" not in rows[0] or "xi1" not in rows[0]:
         return None
+    # Seconds where the run wrote them (aeroelastic runs: time_s); the flow's time unit depends on
+    # the speed, so runs at different V_f compare only in seconds.
+    key = "time_s" if "time_s" in rows[0] else "time"
     t, x = [], []
     for r in rows:
         try:
-            tv, xv = float(r["time"]), float(r["xi1"])
+            tv, xv = float(r[key]), float(r["xi1"])
         except (TypeError, ValueError):
             continue
         if math.isfinite(tv) and math.isfinite(xv):
@@ -117,7 +120,7 @@ def main():
         ax2 = axes[0][1]
         for r, (t, x) in histories:
             ax2.plot(t, x, lw=1, label=f"V_f = {r['vf']:.4f} ({r.get('status', '?')})")
-        ax2.set_xlabel("time (history.csv)")
+        ax2.set_xlabel("time (s; flow units where a run has no time_s)")
         ax2.set_ylabel("generalised displacement ξ₁")
         ax2.set_title("response")
         ax2.grid(alpha=0.3)

@@ -207,7 +207,9 @@ TEST_F(CheckpointFile, DamagedFilesNameTheFileAndTheFault) {
   other[8] = 9;  // version 9
   put(p, other);
   EXPECT_EQ(error_of([&] { read_checkpoint(p); }),
-            p + ": checkpoint format version 9, expected version 1 (written by another stillgrid)");
+            fmt::format("{}: checkpoint format version 9, expected version {} (written by another "
+                        "stillgrid)",
+                        p, kCheckpointVersion));
   // A leftover temporary file of a write that was killed does not matter.
   put(p, good);
   put(p + ".tmp", good.substr(0, 100));

@@ -172,7 +172,7 @@ TEST(Config, GridFileTypesNeedAFile) {
   msg = parse_error("[grid]\ntype = \"su2\"\nfile = \"g.su2\"\n");
   EXPECT_TRUE(contains(msg,
                        "case.toml: grid.type = \"su2\" is not allowed; expected one of "
-                       "\"naca\", \"plot3d\", \"cgns\""))
+                       "\"naca\", \"wing\", \"plot3d\", \"cgns\""))
       << msg;
 }
 
@@ -236,3 +236,18 @@ TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
 
 }  // namespace
 }  // namespace sg
+
+TEST(Config, AeroelasticSection) {
+  const std::string base = "[grid]\ntype = \"wing\"\n[time]\ninner_cycles = 10\n";
+  const CaseConfig c = parse_case(base + "[aeroelastic]\nvf = 0.31\nmass_ratio = 100\n", "case.toml");
+  EXPECT_TRUE(c.aeroelastic.enabled);
+  EXPECT_DOUBLE_EQ(c.aeroelastic.vf, 0.31);
+  EXPECT_EQ(c.resolved.at("aeroelastic.axes"), "[0, 2, 1]");
+  EXPECT_EQ(parse_error("[grid]\ntype = \"wing\"\n[aeroelastic]\nvf = 0.3\n"),
+            "case.toml: [aeroelastic] needs a [time] section (inner iterations)");
+  EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\naxes = [0, 0, 1]\n"),
+                       "aeroelastic.axes: expected a permutation of [0, 1, 2]"));
+  EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\nvf = -1\n"), "aeroelastic.vf"));
+  EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\ninitial_mode = 5\nn_modes = 4\n"),
+                       "aeroelastic.initial_mode = 5: expected at most aeroelastic.n_modes = 4"));
+}
