@@ -234,9 +234,6 @@ TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
       << msg;
 }
 
-}  // namespace
-}  // namespace sg
-
 TEST(Config, AeroelasticSection) {
   const std::string base = "[grid]\ntype = \"wing\"\n[time]\ninner_cycles = 10\n";
   const CaseConfig c = parse_case(base + "[aeroelastic]\nvf = 0.31\nmass_ratio = 100\n", "case.toml");
@@ -251,3 +248,6 @@ TEST(Config, AeroelasticSection) {
   EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\ninitial_mode = 5\nn_modes = 4\n"),
                        "aeroelastic.initial_mode = 5: expected at most aeroelastic.n_modes = 4"));
 }
+
+}  // namespace
+}  // namespace sg
