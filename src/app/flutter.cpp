@@ -1,5 +1,7 @@
 #include "app/flutter.hpp"
 
+#include "app/signals.hpp"
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
@@ -403,26 +405,11 @@ extern "C" void on_flutter_signal(int sig) {
 
 class SweepSignals {
  public:
-  SweepSignals() {
-    g_flutter_signal = 0;
-    g_flutter_signals = 0;
-    Action sa{};
-    sa.sa_handler = on_flutter_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;  // no SA_RESTART: poll() returns at once
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~SweepSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  SweepSignals(const SweepSignals&) = delete;
-  SweepSignals& operator=(const SweepSignals&) = delete;
+  // The counters are cleared before the handler is installed.
+  SweepSignals() : scope_((g_flutter_signal = 0, g_flutter_signals = 0, on_flutter_signal), 0) {}
 
  private:
-  using Action = struct sigaction;
-  Action old_int_{}, old_term_{};
+  SignalScope scope_;
 };
 
 // What the sweep records in a run directory when the run ends: its V_f and exit code.

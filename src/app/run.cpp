@@ -1,5 +1,7 @@
 #include "app/run.hpp"
 
+#include "app/signals.hpp"
+
 #include <fmt/format.h>
 #include <atomic>
 #include <chrono>
@@ -61,26 +63,12 @@ extern "C" void on_stop_signal(int sig) {
 
 class StopSignals {
  public:
-  StopSignals() {
-    g_stop_signal = 0;
-    Action sa{};
-    sa.sa_handler = on_stop_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
+  // The flag is cleared before the handler is installed.
+  StopSignals() : scope_((g_stop_signal = 0, on_stop_signal), SA_RESETHAND) {}
   static int signal() { return g_stop_signal.load(); }
 
  private:
-  using Action = struct sigaction;
-  Action old_int_{}, old_term_{};
+  SignalScope scope_;
 };
 
 const char* signal_name(int sig) {
