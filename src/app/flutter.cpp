@@ -1,5 +1,6 @@
 #include "app/flutter.hpp"
 
+#include "app/shell.hpp"
 #include "app/signals.hpp"
 
 #include <fcntl.h>
@@ -360,19 +361,6 @@ std::string child_error_line(const std::string& text) {
 }
 
 // ---- the command line --------------------------------------------------------------------------
-
-namespace {
-
-std::string shell_quote(const std::string& a) {
-  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-+=.,/:@%") == std::string::npos)
-    return a;
-  std::string q = "'";
-  for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-}  // namespace
 
 CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv) {
   auto* f = app.add_subcommand(

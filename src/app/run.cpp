@@ -1,5 +1,6 @@
 #include "app/run.hpp"
 
+#include "app/shell.hpp"
 #include "app/signals.hpp"
 
 #include <fmt/format.h>
@@ -75,15 +76,6 @@ const char* signal_name(int sig) {
   return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal";
 }
 
-// An argument as the shell reads it back: single-quoted unless it is plain.
-std::string shell_quote(const std::string& a) {
-  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-+=.,/:@%") == std::string::npos)
-    return a;
-  std::string q = "'";
-  for (char ch : a) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
 
 // The command that continues the run in `dir`.
 std::string resume_command(const RunOptions& o, const std::string& dir) {

@@ -236,7 +236,8 @@ TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
 
 TEST(Config, AeroelasticSection) {
   const std::string base = "[grid]\ntype = \"wing\"\n[time]\ninner_cycles = 10\n";
-  const CaseConfig c = parse_case(base + "[aeroelastic]\nvf = 0.31\nmass_ratio = 100\n", "case.toml");
+  const CaseConfig c =
+      parse_case(base + "[aeroelastic]\nvf = 0.31\nmass_ratio = 100\n", "case.toml");
   EXPECT_TRUE(c.aeroelastic.enabled);
   EXPECT_DOUBLE_EQ(c.aeroelastic.vf, 0.31);
   EXPECT_EQ(c.resolved.at("aeroelastic.axes"), "[0, 2, 1]");
