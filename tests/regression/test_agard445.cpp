@@ -23,7 +23,7 @@ struct Start {
   std::optional<Multigrid> steady;
 };
 
-// The converged steady flow of the case (shared by both tests).
+// The converged steady flow of the case.
 Start& start() {
   static Start s = [] {
     Start st;
@@ -66,17 +66,18 @@ bool have_reference() {
 
 }  // namespace
 
-// Stored from the first run of this test (2026-12-15): the two methods agree on ξ₁ to 0.12 %.
-TEST(Agard445, ThreeCoupledStepsTranspiration) {
+// Stored from the first run of this test (2026-12-15): the two methods agree on ξ₁ to 0.12 %. One
+// test for both methods, so the steady start is computed once.
+TEST(Agard445, ThreeCoupledStepsOfBothMethods) {
   if (!have_reference()) GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
-  const std::vector<real> xi = three_steps(WallMethod::Transpiration);
-  const real stored[4] = {4.4602046335e-05, -5.6848130993e-07, 1.2961573472e-06, 1.1201738818e-07};
-  for (int m = 0; m < 4; ++m) EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0])) << m;
-}
-
-TEST(Agard445, ThreeCoupledStepsMovingGrid) {
-  if (!have_reference()) GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
-  const std::vector<real> xi = three_steps(WallMethod::MovingGrid);
-  const real stored[4] = {4.4654976396e-05, -7.3047843386e-07, 1.3339837873e-06, 1.5062079732e-07};
-  for (int m = 0; m < 4; ++m) EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0])) << m;
+  const real tr[4] = {4.4602046335e-05, -5.6848130993e-07, 1.2961573472e-06, 1.1201738818e-07};
+  const real mg[4] = {4.4654976396e-05, -7.3047843386e-07, 1.3339837873e-06, 1.5062079732e-07};
+  for (auto [method, stored] :
+       {std::pair{WallMethod::Transpiration, tr}, std::pair{WallMethod::MovingGrid, mg}}) {
+    const std::vector<real> xi = three_steps(method);
+    for (int m = 0; m < 4; ++m)
+      EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0]))
+          << (method == WallMethod::Transpiration ? "transpiration" : "moving grid") << ", mode "
+          << m + 1;
+  }
 }
