@@ -41,7 +41,7 @@ demo: build
 	./$(BUILD)/stillgrid run cases/naca0012_steady --output results/naca0012_steady
 	$(PYTHON) scripts/plot_steady.py results/naca0012_steady
 
-# The long runs behind docs/validation.md (about half an hour on 2 cores).
+# The long runs behind docs/validation.md (about two hours on 2 cores).
 validate: build
 	cd $(BUILD) && ctest -L validation --output-on-failure --no-tests=ignore
 	python3 scripts/grid_study.py --grids 96x24,192x48,384x96,768x192 --rerun
@@ -50,6 +50,13 @@ validate: build
 	  --output results/ct5p_transpiration
 	$(PYTHON) scripts/compare_methods.py results/ct5p_moving-grid results/ct5p_transpiration \
 	  --labels moving-grid,transpiration --out results/ct5p_compare
+	$(PYTHON) scripts/method_study.py --rerun
+	./$(BUILD)/stillgrid flutter cases/agard445 --vf 0.22,0.25,0.28,0.34 --rerun \
+	  --output results/agard445_flutter
+	./$(BUILD)/stillgrid flutter cases/agard445 --vf 0.22,0.25,0.28,0.34 --rerun \
+	  --set wall.method=moving-grid --output results/agard445_flutter_mg
+	$(PYTHON) scripts/compare_flutter.py results/agard445_flutter results/agard445_flutter_mg \
+	  --labels transpiration,moving-grid --out results/agard445_methods.png
 
 bench: build
 	./$(BUILD)/stillgrid bench --json results/bench.json
