@@ -44,7 +44,7 @@ demo: build
 # The long runs behind docs/validation.md (about two hours on 2 cores).
 validate: build
 	cd $(BUILD) && ctest -L validation --output-on-failure --no-tests=ignore
-	python3 scripts/grid_study.py --grids 96x24,192x48,384x96,768x192 --rerun
+	$(PYTHON) scripts/grid_study.py --grids 96x24,192x48,384x96,768x192 --rerun
 	./$(BUILD)/stillgrid run cases/naca0012_ct5 -q --output results/ct5p_moving-grid
 	./$(BUILD)/stillgrid run cases/naca0012_ct5 -q --set wall.method=transpiration \
 	  --output results/ct5p_transpiration
