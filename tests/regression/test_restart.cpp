@@ -139,6 +139,13 @@ void expect_same_results(const std::string& ref, const std::string& dir,
   }
 }
 
+// A kill time that falls inside the run: at most `fraction` of the uninterrupted run's `key`
+// seconds (its summary.json), so that a fast machine cannot finish the run first.
+int window_ms(const std::string& ref, const char* key, double fraction) {
+  const auto j = nlohmann::json::parse(slurp(ref + "/summary.json"));
+  return std::max(1, int(1000 * fraction * j.at(key).get<double>()));
+}
+
 int random_ms(int lo, int hi) {
   static std::mt19937 gen(std::random_device{}());
   const int ms = std::uniform_int_distribution<int>(lo, hi)(gen);
@@ -166,8 +173,9 @@ TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
   const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  kill_after(kSteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin", random_ms(0, 600),
-             path("kill.log"));
+  // The first checkpoint comes at cycle 100 of about 450: the run has most of its time still to go.
+  kill_after(kSteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin",
+             random_ms(0, window_ms(ref, "wall_seconds", 0.4)), path("kill.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   std::printf("  restarting after cycle %d\n", ck.steady.cycles);
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
@@ -350,12 +358,13 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
                                          "multigrid.levels=2",
                                          "solver.max_cycles=60",
                                          "solver.residual_drop=3",
-                                         "aeroelastic.duration=0.01",
+                                         "aeroelastic.duration=0.03",
                                          "output.checkpoint_every=20"};
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(agard, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  kill_after(agard, sets, {"-q", "-o", dir}, dir + "/history.csv", random_ms(0, 300),
-             path("kill.log"));
+  // history.csv first appears after about 2 of the 18 steps.
+  kill_after(agard, sets, {"-q", "-o", dir}, dir + "/history.csv",
+             random_ms(0, window_ms(ref, "unsteady_wall_seconds", 0.4)), path("kill.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   ASSERT_TRUE(ck.unsteady);
   EXPECT_FALSE(ck.state.structure.empty());
