@@ -76,7 +76,6 @@ const char* signal_name(int sig) {
   return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "signal";
 }
 
-
 // The command that continues the run in `dir`.
 std::string resume_command(const RunOptions& o, const std::string& dir) {
   std::string cmd = shell_quote(o.program) + " run " + shell_quote(o.case_path);
@@ -176,8 +175,6 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     ae = make_aeroelastic(c);
     up.dt = ae->dt();
     up.max_steps = ae->steps;
-    up.periods = 1;
-    up.steps_per_period = std::max(4, ae->steps);
     structure::TpsOptions tps;
     tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
     wall.emplace(ae->model, grid, mg.fine(), ae->scales, ae->start, tps);
@@ -380,16 +377,11 @@ int run_case(const RunOptions& o) {
     if (!o.quiet) fmt::print("stillgrid: restarting from {} after {}\n", ckpath, saved);
   }
   const std::string steady_csv = out + (c.time.enabled ? "/steady_history.csv" : "/history.csv");
-  // The structure's history columns of an aeroelastic case (as coupling::ModalWall names them).
-  std::vector<std::string> structure_columns;
-  double structure_unit_s = 0;
-  if (c.aeroelastic.enabled) {
-    const AeroelasticConfig& a = c.aeroelastic;
-    for (const char* what : {"xi", "xi_dot", "Q"})
-      for (int m = 1; m <= a.n_modes; ++m) structure_columns.push_back(what + std::to_string(m));
-    structure_unit_s =
-        a.length_unit * c.flow.mach / (a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio));
-  }
+  // The structure's history columns of an aeroelastic case, and its time unit in seconds.
+  const bool aero = c.aeroelastic.enabled;
+  const std::vector<std::string> structure_columns =
+      aero ? coupling::ModalWall::record_names(c.aeroelastic.n_modes) : std::vector<std::string>{};
+  const double structure_unit_s = aero ? aeroelastic_scales(c).time() : 0;
   // A checkpoint of the run so far, and the history file up to it.
   auto save = [&](const SteadyResult& sr, const UnsteadySolver* us) {
     Checkpoint k;

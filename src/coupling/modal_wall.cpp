@@ -123,7 +123,6 @@ real ModalWall::update(const Level& fine, const FlowParams& fp) {
 void ModalWall::end_step() {
   integrator_.accept();
   estimate_ = integrator_.state();
-  omega_ = std::min(omega_, kOmegaStart);
 }
 
 // Layout: t, Δt_prev, steps, ξ^n, ξ'^n, ξ^{n−1}, ξ'^{n−1}, Q^n (the integrator's history), then
@@ -179,11 +178,11 @@ std::vector<real> ModalWall::record() const {
   return r;
 }
 
-std::vector<std::string> ModalWall::record_names() const {
-  std::vector<std::string> n;
+std::vector<std::string> ModalWall::record_names(int n) {
+  std::vector<std::string> names;
   for (const char* what : {"xi", "xi_dot", "Q"})
-    for (int m = 1; m <= n_modes(); ++m) n.push_back(what + std::to_string(m));
-  return n;
+    for (int m = 1; m <= n; ++m) names.push_back(what + std::to_string(m));
+  return names;
 }
 
 }  // namespace sg::coupling

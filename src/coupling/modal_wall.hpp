@@ -36,7 +36,9 @@ class ModalWall final : public CoupledStructure {
   real update(const Level& fine, const FlowParams& fp) override;
   void end_step() override;
   std::vector<real> record() const override;
-  std::vector<std::string> record_names() const override;
+  std::vector<std::string> record_names() const override { return record_names(n_modes()); }
+  // The names of record(): xi1…, xi_dot1…, Q1… for n modes.
+  static std::vector<std::string> record_names(int n);
   std::vector<real> save() const override;
   void restore(const std::vector<real>& state) override;
 
@@ -66,8 +68,8 @@ class ModalWall final : public CoupledStructure {
   std::vector<real> q_;          // Q_i from the flow, last update [SI]
   std::vector<real> q_relaxed_;  // the relaxed force driving the structure
   std::vector<real> r_prev_;     // last residual of this step (Aitken)
-  static constexpr double kOmegaStart = 1.0, kOmegaMin = 0.1;
-  double omega_ = kOmegaStart;
+  static constexpr double kOmegaMin = 0.1;
+  double omega_ = 1;  // carried from step to step
 };
 
 }  // namespace sg::coupling

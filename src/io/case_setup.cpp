@@ -122,6 +122,12 @@ ReferenceValues make_reference(const CaseConfig& c) {
   return r;
 }
 
+coupling::FlowScales aeroelastic_scales(const CaseConfig& c) {
+  const AeroelasticConfig& a = c.aeroelastic;
+  const double speed = a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio);
+  return {a.length_unit, a.rho_mu / a.mass_ratio, speed / c.flow.mach};
+}
+
 AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
   const AeroelasticConfig& a = c.aeroelastic;
   AeroelasticSetup s;
@@ -156,10 +162,8 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
     for (auto& m : model.modes) m.damping = a.zeta;
   s.model = structure::to_frame(model, a.axes);
   // The free stream of the flutter parameters, and the flow's units in SI.
-  s.speed = a.vf * a.b_s * a.omega_alpha * std::sqrt(a.mass_ratio);
-  s.scales.length = a.length_unit;
-  s.scales.rho = a.rho_mu / a.mass_ratio;
-  s.scales.a = s.speed / c.flow.mach;
+  s.scales = aeroelastic_scales(c);
+  s.speed = s.scales.a * c.flow.mach;
   s.dt_seconds = 2 * std::numbers::pi / a.omega_alpha / a.steps_per_cycle;
   s.steps = std::max(1, int(std::lround(a.duration / s.dt_seconds)));
   s.start.xi.assign(a.n_modes, 0.0);

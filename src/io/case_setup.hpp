@@ -30,5 +30,8 @@ struct AeroelasticSetup {
   double dt() const { return dt_seconds / scales.time(); }  // in flow units
 };
 AeroelasticSetup make_aeroelastic(const CaseConfig& c);
+// The SI values of the flow's units of an aeroelastic case (part of make_aeroelastic, without
+// reading the modal data).
+coupling::FlowScales aeroelastic_scales(const CaseConfig& c);
 
 }  // namespace sg

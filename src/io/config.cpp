@@ -332,6 +332,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.read("inner_drop", u.inner_drop, 0.0, 16.0);
     s.read("force_tol", u.force_tol, 0.0, 1.0);
     s.read("periodic_tol", u.periodic_tol, 0.0, 1.0);
+    s.read("structure_tol", u.structure_tol, 0.0, 1.0);
     s.finish();
   }
   {

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "../support/scratch.hpp"
 #include "core/error.hpp"
+#include "io/case_setup.hpp"
 #include "io/config.hpp"
 
 namespace sg {
@@ -248,6 +250,30 @@ TEST(Config, AeroelasticSection) {
   EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\nvf = -1\n"), "aeroelastic.vf"));
   EXPECT_TRUE(contains(parse_error(base + "[aeroelastic]\ninitial_mode = 5\nn_modes = 4\n"),
                        "aeroelastic.initial_mode = 5: expected at most aeroelastic.n_modes = 4"));
+}
+
+TEST(Config, AeroelasticModalDataErrors) {
+  const std::string base = "[grid]\ntype = \"wing\"\n[time]\ninner_cycles = 10\n";
+  const CaseConfig missing =
+      parse_case(base + "[aeroelastic]\nmodes = \"/nonexistent/modes\"\n", "case.toml");
+  EXPECT_TRUE(contains(error_of([&] { make_aeroelastic(missing); }), "/nonexistent/modes"));
+  if (!fs::exists(std::string(STILLGRID_REFERENCE_DIR) + "/agard445_modes/mode1.csv"))
+    GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
+  const CaseConfig many = parse_case(
+      base + "[aeroelastic]\nmodes = \"@reference/agard445_modes\"\nn_modes = 6\n", "case.toml");
+  EXPECT_EQ(error_of([&] { make_aeroelastic(many); }),
+            "aeroelastic.n_modes = 6: the modal data @reference/agard445_modes has only 4 modes");
+  // The flutter parameters give the free stream: U∞ = V_f b_s ω_α √μ, ρ∞ = ρμ/μ, a∞ = U∞/M.
+  const CaseConfig ok =
+      parse_case(base +
+                     "[flow]\nmach = 0.96\n[aeroelastic]\nmodes = \"@reference/agard445_modes\"\n"
+                     "vf = 0.3095\nmass_ratio = 225.82\n",
+                 "case.toml");
+  const AeroelasticSetup ae = make_aeroelastic(ok);
+  EXPECT_NEAR(ae.speed, 0.3095 * 0.27935 * 239.3 * std::sqrt(225.82), 1e-9);
+  EXPECT_NEAR(ae.speed, 310.96, 0.1);  // the measured flutter speed at M = 0.96 (V_f rounded)
+  EXPECT_NEAR(ae.scales.rho, 14.315 / 225.82, 1e-12);
+  EXPECT_EQ(ae.model.modes.size(), 4u);
 }
 
 }  // namespace

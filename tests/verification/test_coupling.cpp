@@ -6,21 +6,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "../support/cgrid.hpp"
 #include "coupling/modal_wall.hpp"
 #include "gridgen/airfoil.hpp"
 
 using namespace sg;
 using namespace sg::coupling;
+using sg::testing::small_cgrid;
 
 namespace {
-
-gridgen::CGridSpec small_cgrid() {
-  gridgen::CGridSpec s;
-  s.n_airfoil = 64;
-  s.n_wake = 16;
-  s.n_normal = 16;
-  return s;
-}
 
 // Plunge h (shape ŷ) and pitch θ about x = 0.2 (shape −(x − 0.2) ŷ, nose up positive) of a 1 m
 // chord, 1 m span section: mass ratio m/(πρb²) = 100, r_α² = 0.25 b², ω_h = ω_α/2, k_α = 0.2 at

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "../support/cgrid.hpp"
 #include "../support/grids.hpp"
 #include "gridgen/airfoil.hpp"
 #include "mesh/metrics.hpp"
@@ -87,18 +88,6 @@ TEST(GeometricConservation, UniformFlowOnDeformingGrid) {
   };
   run_gcl(grid_at, m);
 }
-
-namespace {
-
-gridgen::CGridSpec small_cgrid() {
-  gridgen::CGridSpec s;
-  s.n_airfoil = 64;
-  s.n_wake = 16;
-  s.n_normal = 16;
-  return s;
-}
-
-}  // namespace
 
 TEST(Transpiration, ZeroMotionEqualsSlipWallBitForBit) {
   const Grid g = gridgen::make_airfoil_cgrid(small_cgrid());
