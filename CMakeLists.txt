@@ -9,6 +9,15 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# The solver never reads errno, and without this GCC will not vectorise a loop holding std::sqrt
+# (the result is the same IEEE square root either way). Contraction into fused multiply-adds stays
+# off, so that vector code of any width gives the same bits as the scalar code.
+add_compile_options(-fno-math-errno -ffp-contract=off)
+# The flow solver's kernels (src/solver and the physics headers it inlines) are compute-bound:
+# compiled for the build machine's own instruction set (AVX2, AVX-512) they run far faster than
+# with the x86-64 baseline (SSE2), and give the same results (docs/performance.md). Turn this off
+# for a binary that must run on other machines.
+option(STILLGRID_NATIVE "Compile the flow solver for the build machine's instruction set" ON)
 
 # Reference data (AGARD 445.6 etc.) is read from here by tests; never copied into the repo.
 set(STILLGRID_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH
@@ -69,6 +78,9 @@ sg_layer(sg_gridgen DIRS gridgen DEPS sg_mesh)
 sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})
 target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR})
 sg_layer(sg_solver DIRS flow numerics bc solver DEPS sg_mesh)
+if(STILLGRID_NATIVE)
+  target_compile_options(sg_solver PRIVATE -march=native)
+endif()
 sg_layer(sg_motion DIRS motion DEPS sg_mesh)
 sg_layer(sg_structure DIRS structure DEPS sg_gridgen Eigen3::Eigen)
 sg_layer(sg_unsteady DIRS unsteady DEPS sg_solver sg_motion)
@@ -76,6 +88,9 @@ sg_layer(sg_coupling DIRS coupling DEPS sg_unsteady sg_structure)
 sg_layer(sg_io DIRS io DEPS sg_coupling sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
 sg_layer(sg_app DIRS app DEPS sg_io CLI11::CLI11 benchmark::benchmark)
+# The bench's peak-flop loop: the solver's instruction set, with fused multiply-adds.
+set_source_files_properties(src/app/peak.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<BOOL:${STILLGRID_NATIVE}>:-march=native>;-ffp-contract=fast")
 
 add_executable(stillgrid src/app/main.cpp)
 target_link_libraries(stillgrid PRIVATE sg_app)

@@ -38,23 +38,15 @@ inline real pressure_sensor(real pm, real p0, real pp) {
 //   |A|X = λa X + δ₁ [1, q, H] + δ₂ [0, n̂, q·n̂],
 //   δ₁ = a₁ Δp/c² + a₂ ρΔV,  δ₂ = a₁ ρΔV + a₂ Δp,  a₁ = ½(λ₊+λ₋) − λa,  a₂ = (λ₊−λ₋)/(2c),
 // Δp and ρΔV the pressure and normal-velocity parts of X linearised at avg.
-// c² of the face-averaged state: the one square root of |A| besides |S|.
-inline real sound_speed_squared(const State& avg, const Gas& g) {
-  const real inv_rho = 1 / avg.density();
-  const Vec3 m = avg.momentum();
-  const real p = (g.gamma - 1) * (avg.energy() - 0.5 * inv_rho * dot(m, m));
-  return g.gamma * p * inv_rho;
-}
-
-// |A| X given c (of avg) and |S|, square roots taken by the caller: a vector loop over faces
-// takes them in a loop of their own (without -fno-math-errno GCC does not vectorise std::sqrt).
 inline State matrix_abs(const State& avg, Vec3 S, const State& X, const Gas& g,
-                        const DissipationParams& prm, real omega, real c, real area) {
-  // Three divisions (1/ρ, 1/|S|, 1/c) serve every quotient: this runs on every face.
+                        const DissipationParams& prm, real omega = 0) {
+  // Two square roots (c, |S|) and three divisions (1/ρ, 1/|S|, 1/c) serve every quotient: this
+  // runs on every face.
   const real inv_rho = 1 / avg.density();
   const Vec3 q = inv_rho * avg.momentum();
   const real qq = dot(q, q);
   const real p = (g.gamma - 1) * (avg.energy() - 0.5 * avg.density() * qq);
+  const real c = std::sqrt(g.gamma * p * inv_rho), area = std::sqrt(dot(S, S));
   const real inv_c = 1 / c, inv_area = 1 / area;
   const Vec3 nh = inv_area * S;
   const real U = dot(q, S) - omega, vn = dot(q, nh);
@@ -76,12 +68,6 @@ inline State matrix_abs(const State& avg, Vec3 S, const State& X, const Gas& g,
   r.momentum(2) = la * xm.z + d1 * q.z + d2 * nh.z;
   r.energy() = la * X.energy() + d1 * H + d2 * vn;
   return r;
-}
-
-inline State matrix_abs(const State& avg, Vec3 S, const State& X, const Gas& g,
-                        const DissipationParams& prm, real omega = 0) {
-  return matrix_abs(avg, S, X, g, prm, omega, std::sqrt(sound_speed_squared(avg, g)),
-                    std::sqrt(dot(S, S)));
 }
 
 // The undivided difference combination ε₂ΔW − ε₄Δ³W of the second-and-fourth-difference scheme

@@ -108,14 +108,23 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
 
 namespace {
 
-// ∛x for a positive normal x without a library call (glibc's cbrt goes through frexp and scalbn):
-// an exponent-thirding first guess (3 % off) and three Halley steps y ← y (y³ + 2x)/(y³ + x + y³),
-// the error cubed by each, to about an ulp. Anything else (0, subnormal, inf, NaN) goes to
-// std::cbrt.
-inline real cbrt_positive(real x) {
-  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return std::cbrt(x);
-  const std::uint64_t b = std::bit_cast<std::uint64_t>(x);
-  real y = std::bit_cast<real>(b / 3 + 0x2A9F7893782DA1CEull);
+// Per-thread line buffers, grown on the first pass over a level only (no allocation once the
+// levels have been visited).
+real* line_scratch(std::size_t n) {
+  thread_local std::vector<real> buf;
+  if (buf.size() < n) buf.resize(n);
+  return buf.data();
+}
+
+// ∛x for a positive normal x (2⁻¹⁰⁰⁰ ≤ x ≤ 2¹⁰⁰⁰) without a library call or a branch, so that a
+// loop over cells vectorises: an exponent-thirding first guess (3 % off) and three Halley steps
+// y ← y (y³ + 2x)/(y³ + x + y³), the error cubed by each, to about an ulp. A spectral radius is
+// |q·S| + c|S| > 0 on any valid grid and state; a non-finite x gives NaN, which the solver's state
+// check reports.
+SG_INLINE inline real cbrt_positive(real x) {
+  // The bits of x divided by 3 in floating point (the integer division has no vector form).
+  const auto b = std::bit_cast<std::int64_t>(x);
+  real y = std::bit_cast<real>(std::int64_t(real(b) * (1.0 / 3)) + 0x2A9F7893782DA1CEll);
   for (int n = 0; n < 3; ++n) {
     const real y3 = y * y * y;
     y = y * (y3 + 2 * x) / (2 * y3 + x);
@@ -123,47 +132,87 @@ inline real cbrt_positive(real x) {
   return y;
 }
 
-// λ^σ, with the usual σ = ⅔ as ∛(λ²): far cheaper than std::pow.
-inline real ratio_power(real r, real sigma) {
-  return sigma == 2.0 / 3 ? cbrt_positive(r * r) : std::pow(r, sigma);
+// λ_D and λ_D^σ (σ = ⅔ as ∛(λ²), far cheaper than std::pow) of n cells from flat index c0, the
+// cells' velocities and sound speeds in q and cs; the powers are added to sum.
+template <bool Moving, bool TwoThirds>
+SG_INLINE inline void radius_line(const std::array<const real*, 3>& S, const real* om, long s,
+                                  real sigma, long c0, int n, const real* const* q, const real* cs,
+                                  real* __restrict lam, real* __restrict pw, real* __restrict sum) {
+  const real *sx = S[0] + c0, *sy = S[1] + c0, *sz = S[2] + c0;
+  const real *qx = q[0], *qy = q[1], *qz = q[2];
+  lam += c0;
+  SG_SIMD
+  for (int i = 0; i < n; ++i) {
+    // |q·S − ω| + c|S| on the mean face of the cell, ω the face volume rate of a moving grid
+    const real mx = 0.5 * (sx[i] + sx[i + s]), my = 0.5 * (sy[i] + sy[i + s]),
+               mz = 0.5 * (sz[i] + sz[i + s]);
+    real u = qx[i] * mx + qy[i] * my + qz[i] * mz;
+    if constexpr (Moving) u -= 0.5 * (om[c0 + i] + om[c0 + i + s]);
+    const real l = std::abs(u) + cs[i] * std::sqrt(mx * mx + my * my + mz * mz);
+    lam[i] = l;
+    pw[i] = TwoThirds ? cbrt_positive(l * l) : std::pow(l, sigma);
+    sum[i] += pw[i];
+  }
 }
 
 }  // namespace
 
 void spectral_radii(Level& lv, const FlowParams& fp) {
   const real gamma = fp.gas.gamma, sigma = fp.diss.sigma;
+  const bool two_thirds = sigma == 2.0 / 3;
   for (auto& b : lv.blocks) {
     const Layout& L = b.lay();
-    const std::array<bool, 3> act = b.geo.active;
+    const int ni = L.n.i, nj = L.n.j;
     const real *r = b.W.c[0].data(), *mx = b.W.c[1].data(), *my = b.W.c[2].data(),
                *mz = b.W.c[3].data(), *e = b.W.c[4].data();
-    par::for_each(L.interior(), [&](int i, int j, int k) SG_INLINE {
-      const long c = L.idx(i, j, k);
-      const real inv_rho = 1 / r[c];
-      const Vec3 q{mx[c] * inv_rho, my[c] * inv_rho, mz[c] * inv_rho};
-      const real p = (gamma - 1) * (e[c] - 0.5 * r[c] * dot(q, q));
-      const real cs = std::sqrt(gamma * p * inv_rho);
-      real lam[3], pw[3], sum = 0;
+    par::for_lines(nj * L.n.k, [&](int line) {
+      const long c0 = L.idx(0, line % nj, line / nj);
+      // Cell line buffers: q, c, Σ λ^σ and λ_d^σ per direction.
+      real* m = line_scratch(std::size_t(8) * ni);
+      real* const q[3] = {m, m + ni, m + 2 * ni};
+      real *cs = m + 3 * ni, *sum = m + 4 * ni, *pw[3] = {m + 5 * ni, m + 6 * ni, m + 7 * ni};
+      SG_SIMD
+      for (int i = 0; i < ni; ++i) {
+        const long c = c0 + i;
+        const real inv_rho = 1 / r[c];
+        const real u = mx[c] * inv_rho, v = my[c] * inv_rho, w = mz[c] * inv_rho;
+        const real p = (gamma - 1) * (e[c] - 0.5 * r[c] * (u * u + v * v + w * w));
+        q[0][i] = u, q[1][i] = v, q[2][i] = w;
+        cs[i] = std::sqrt(gamma * p * inv_rho);
+        sum[i] = 0;
+      }
       for (int d = 0; d < 3; ++d) {
-        lam[d] = 0;
-        pw[d] = 0;
-        if (!act[d]) continue;
-        // |q·S − ω| + c|S| on the mean face of the cell, ω the face volume rate of a moving grid
-        const long u = c + L.stride(d);
-        const auto& S = b.geo.S[d];
-        const Vec3 sm{0.5 * (S[0][c] + S[0][u]), 0.5 * (S[1][c] + S[1][u]),
-                      0.5 * (S[2][c] + S[2][u])};
-        const real w = b.geo.omega[d].empty() ? 0.0 : 0.5 * (b.geo.omega[d][c] + b.geo.omega[d][u]);
-        lam[d] = std::abs(dot(q, sm) - w) + cs * norm(sm);
-        pw[d] = ratio_power(lam[d], sigma);
-        sum += pw[d];
+        real* lam = b.lam[d].data();
+        if (!b.geo.active[d]) {
+          for (int i = 0; i < ni; ++i) lam[c0 + i] = 0;
+          continue;
+        }
+        const std::array<const real*, 3> S{b.geo.S[d][0].data(), b.geo.S[d][1].data(),
+                                           b.geo.S[d][2].data()};
+        const real* om = b.geo.omega[d].empty() ? nullptr : b.geo.omega[d].data();
+        const long s = L.stride(d);
+        const auto run = [&]<bool Moving, bool TwoThirds>() {
+          radius_line<Moving, TwoThirds>(S, om, s, sigma, c0, ni, q, cs, lam, pw[d], sum);
+        };
+        if (om)
+          two_thirds ? run.template operator()<true, true>()
+                     : run.template operator()<true, false>();
+        else
+          two_thirds ? run.template operator()<false, true>()
+                     : run.template operator()<false, false>();
       }
       // Martinelli's scaling φ_d = 1 + Σ_{e≠d} (λ_e/λ_d)^σ = Σ_e λ_e^σ / λ_d^σ (active e), so
       // that the dissipation of a stretched cell follows the larger spectral radius: one power
       // per direction instead of one per pair.
       for (int d = 0; d < 3; ++d) {
-        b.lam[d][c] = lam[d];
-        b.scale[d][c] = act[d] ? sum / pw[d] : 1;
+        real* __restrict phi = b.scale[d].data() + c0;
+        const real* p = pw[d];
+        if (b.geo.active[d]) {
+          SG_SIMD
+          for (int i = 0; i < ni; ++i) phi[i] = sum[i] / p[i];
+        } else {
+          for (int i = 0; i < ni; ++i) phi[i] = 1;
+        }
       }
     });
   }
@@ -204,10 +253,10 @@ namespace {
 // into cell line buffers. Inner loops run along i (contiguous) and are vectorisable; the kind of
 // dissipation and a moving grid are template parameters, so they hold no branches.
 //
-//   D = 0: per (j, k) line: cells i = −1..nᵢ → faces i = 0..nᵢ → cells 0..nᵢ−1 (F(i+1) − F(i)).
-//   D = 1, 2: per plane (k resp. j; wide planes split along i), marching along D: the face line
-//     at j is differenced with the one at j − 1 into cell line j − 1, and the cell line at j
-//     becomes the left one of the next face line.
+//   i and j: one march along j through each k plane, the i faces of a cell line swept just
+//     before the j faces that follow it (so R is read from memory and written back once for
+//     both);
+//   k: a march along k through each j plane.
 
 enum class Diss { None, FirstOrder, Scalar, Matrix };
 
@@ -230,7 +279,6 @@ struct CellLine {
 struct FaceLine {
   real* c[NVAR];
   real* d[NVAR];
-  real* root[2];  // matrix dissipation: c of the averaged state and |S| (shared scratch)
   FaceLine shifted(int o) const {
     FaceLine f = *this;
     for (int q = 0; q < NVAR; ++q) f.c[q] += o, f.d[q] += o;
@@ -246,14 +294,6 @@ struct Target {
   bool first = true;
   real beta = 1;
 };
-
-// Per-thread line buffers, grown on the first sweep only (no allocation once the levels have
-// been visited).
-real* line_scratch(std::size_t n) {
-  thread_local std::vector<real> buf;
-  if (buf.size() < n) buf.resize(n);
-  return buf.data();
-}
 
 // q = m/ρ and ν along s for n cells from flat index c0.
 template <Diss K>
@@ -290,17 +330,6 @@ SG_INLINE inline void face_line(const SweepIn& a, const FlowParams& fp, long r0,
   real* __restrict c0 = f.c[0], * __restrict c1 = f.c[1], * __restrict c2 = f.c[2], * __restrict c3 = f.c[3], * __restrict c4 = f.c[4];
   real* __restrict d0 = f.d[0], * __restrict d1 = f.d[1], * __restrict d2 = f.d[2], * __restrict d3 = f.d[3], * __restrict d4 = f.d[4];
   const auto at = [&](long c) SG_INLINE { return State{{w0[c], w1[c], w2[c], w3[c], w4[c]}}; };
-  // Matrix dissipation: c of the averaged state and |S| first, their square roots in a scalar
-  // loop of their own, so that the long loop below has none.
-  real* __restrict cf = f.root[0], * __restrict af = f.root[1];
-  if constexpr (K == Diss::Matrix) {
-    SG_IVDEP
-    for (int i = 0; i < n; ++i) {
-      cf[i] = sound_speed_squared(0.5 * (at(i - s) + at(i)), gas);
-      af[i] = sx[i] * sx[i] + sy[i] * sy[i] + sz[i] * sz[i];
-    }
-    for (int i = 0; i < n; ++i) cf[i] = std::sqrt(cf[i]), af[i] = std::sqrt(af[i]);
-  }
   SG_IVDEP
   for (int i = 0; i < n; ++i) {
     const long l = i - s;  // offsets from r0: the face's right cell is i, its left cell i − s
@@ -322,8 +351,7 @@ SG_INLINE inline void face_line(const SweepIn& a, const FlowParams& fp, long r0,
           fd = (0.5 * (lam[l] * phi[l] + lam[i] * phi[i])) * x;
         } else {
           const real w = Moving ? om[i] : 0.0;
-          fd = (0.5 * (phi[l] + phi[i])) *
-               matrix_abs(0.5 * (wl + wr), S, x, gas, prm, w, cf[i], af[i]);
+          fd = (0.5 * (phi[l] + phi[i])) * matrix_abs(0.5 * (wl + wr), S, x, gas, prm, w);
         }
       }
       d0[i] = fd.v[0], d1[i] = fd.v[1], d2[i] = fd.v[2], d3[i] = fd.v[3], d4[i] = fd.v[4];
@@ -363,87 +391,114 @@ SG_INLINE inline void difference(const Target& rc, const Target& rd, long c0, co
     for (int q = 0; q < NVAR; ++q) difference(rd, q, c0, hi.d[q], lo.d[q], n);
 }
 
-// Carves a scratch block into cell lines and face lines of width w.
+// Carves a scratch block into cell lines and face lines of width w: two of each for the march
+// along D, one of each (two wider) for the i line of the fused i-j march.
 struct LineBuffers {
-  CellLine cell[2];
-  FaceLine face[2];
-  static constexpr int kArrays = 2 * 4 + 2 * 2 * NVAR + 2;
+  CellLine cell[3];
+  FaceLine face[3];
+  static constexpr int kArrays = 3 * 4 + 3 * 2 * NVAR;
   explicit LineBuffers(int w) {
-    real* m = line_scratch(std::size_t(kArrays) * w);
-    real* root = m + (kArrays - 2) * w;
-    for (auto& f : face) f.root[0] = root, f.root[1] = root + w;
+    real* m = line_scratch(std::size_t(kArrays) * (w + 2));
     for (auto& c : cell) {
-      c = {m, m + w, m + 2 * w, m + 3 * w};
-      m += 4 * w;
+      c = {m, m + w + 2, m + 2 * (w + 2), m + 3 * (w + 2)};
+      m += 4 * (w + 2);
     }
     for (auto& f : face)
       for (int q = 0; q < NVAR; ++q) {
-        f.c[q] = m, m += w;
-        f.d[q] = m, m += w;
+        f.c[q] = m, m += w + 2;
+        f.d[q] = m, m += w + 2;
       }
   }
 };
 
-template <int D, Diss K, bool Moving>
-void sweep(FlowBlock& b, const FlowParams& fp, const Target& rc, const Target& rd) {
-  const Layout& L = b.lay();
-  const long s = L.stride(D);
+// The inputs of the sweep in direction d.
+SweepIn sweep_inputs(const FlowBlock& b, int d, bool moving) {
   SweepIn a;
   for (int q = 0; q < NVAR; ++q) a.w[q] = b.W.c[q].data();
   a.p = b.p.data();
-  for (int x = 0; x < 3; ++x) a.S[x] = b.geo.S[D][x].data();
-  a.omega = Moving ? b.geo.omega[D].data() : nullptr;
-  a.lam = b.lam[D].data();
-  a.phi = b.scale[D].data();
-  const int ni = L.n.i;
-  if constexpr (D == 0) {
-    const int nj = L.n.j;
-    par::for_lines(nj * L.n.k, [&](int line) {
-      const LineBuffers buf(ni + 2);
-      const long c0 = L.idx(0, line % nj, line / nj);
-      // Cells −1..nᵢ at buffer index i + 1: face i has its left cell at i, its right at i + 1.
-      const CellLine& cl = buf.cell[0];
-      cell_line<K>(a, c0 - 1, s, ni + 2, cl);
-      const CellLine cr{cl.u + 1, cl.v + 1, cl.w + 1, cl.nu + 1};
-      face_line<K, Moving>(a, fp, c0, s, ni + 1, cl, cr, buf.face[0]);
-      difference<K>(rc, rd, c0, buf.face[0].shifted(1), buf.face[0], ni);
-    });
-  } else {
-    constexpr int T = 3 - D;  // the direction across the planes (k for D = 1, j for D = 2)
-    const int planes = L.n[T], nd = L.n[D];
-    // Few planes (a 2D slab, one k plane): split them along i so that every thread has work; the
-    // split depends on the block only, never on the thread count.
-    const int chunks = planes >= 8 ? 1 : std::min((8 + planes - 1) / planes, (ni + 15) / 16);
-    const int width = (ni + chunks - 1) / chunks;
-    par::for_lines(planes * chunks, [&](int u) {
-      const int i0 = (u % chunks) * width, n = std::min(width, ni - i0);
-      if (n <= 0) return;
-      LineBuffers buf(width);
-      auto at = [&](int jd) {
-        Index3 c{i0, 0, 0};
-        c[D] = jd;
-        c[T] = u / chunks;
-        return L.idx(c);
-      };
-      cell_line<K>(a, at(-1), s, n, buf.cell[0]);
-      for (int jd = 0; jd <= nd; ++jd) {
-        const long r0 = at(jd);
+  for (int x = 0; x < 3; ++x) a.S[x] = b.geo.S[d][x].data();
+  a.omega = moving ? b.geo.omega[d].data() : nullptr;
+  a.lam = b.lam[d].data();
+  a.phi = b.scale[d].data();
+  return a;
+}
+
+// Where the differences of one direction go (convective, dissipative).
+struct Targets {
+  Target c, d;
+};
+
+// March along D (1 or 2) through each plane normal to T = 3 − D, the planes split along i when
+// there are fewer than 8 (a 2D slab, one k plane) so that every thread has work; the split
+// depends on the block only, never on the thread count. Per step jd the face line at jd is
+// differenced with the one at jd − 1 into cell line jd − 1, and the cell line at jd becomes the
+// left one of the next face line. With I (D = 1 only) each step first sweeps the i faces of cell
+// line jd (cells i0 − 1..i0 + n → faces i0..i0 + n → cells i0..i0 + n − 1), so that the j faces
+// at jd + 1 add to a line of R that is still in cache: every cell still takes its i, then its j
+// differences. A face on a chunk boundary is computed by both chunks, to the same bits.
+template <int D, bool I, bool Dir, Diss K, bool Moving>
+void march(FlowBlock& b, const FlowParams& fp, const Targets* ti, const Targets* td) {
+  static_assert(D == 1 || (D == 2 && !I));
+  constexpr int T = 3 - D;
+  const Layout& L = b.lay();
+  const long s = L.stride(D);
+  const SweepIn a = Dir ? sweep_inputs(b, D, Moving) : SweepIn{};
+  const SweepIn ai = I ? sweep_inputs(b, 0, Moving) : SweepIn{};
+  const int ni = L.n.i, planes = L.n[T], nd = L.n[D];
+  const int chunks = planes >= 8 ? 1 : std::min((8 + planes - 1) / planes, (ni + 15) / 16);
+  const int width = (ni + chunks - 1) / chunks;
+  par::for_lines(planes * chunks, [&](int u) {
+    const int i0 = (u % chunks) * width, n = std::min(width, ni - i0);
+    if (n <= 0) return;
+    LineBuffers buf(width);
+    auto at = [&](int jd) {
+      Index3 c{i0, 0, 0};
+      c[D] = jd;
+      c[T] = u / chunks;
+      return L.idx(c);
+    };
+    if constexpr (Dir) cell_line<K>(a, at(-1), s, n, buf.cell[0]);
+    for (int jd = 0; jd <= nd; ++jd) {
+      const long r0 = at(jd);
+      if constexpr (I) {
+        if (jd < nd) {
+          // Cell i at buffer index i − i0 + 1: face i has its left cell at i − i0, its right at
+          // i − i0 + 1.
+          const CellLine& cl = buf.cell[2];
+          cell_line<K>(ai, r0 - 1, 1, n + 2, cl);
+          const CellLine cr{cl.u + 1, cl.v + 1, cl.w + 1, cl.nu + 1};
+          face_line<K, Moving>(ai, fp, r0, 1, n + 1, cl, cr, buf.face[2]);
+          difference<K>(ti->c, ti->d, r0, buf.face[2].shifted(1), buf.face[2], n);
+        }
+      }
+      if constexpr (Dir) {
         cell_line<K>(a, r0, s, n, buf.cell[1]);
         face_line<K, Moving>(a, fp, r0, s, n, buf.cell[0], buf.cell[1], buf.face[1]);
-        if (jd > 0) difference<K>(rc, rd, r0 - s, buf.face[1], buf.face[0], n);
+        if (jd > 0) difference<K>(td->c, td->d, r0 - s, buf.face[1], buf.face[0], n);
         std::swap(buf.cell[0], buf.cell[1]);
         std::swap(buf.face[0], buf.face[1]);
       }
-    });
-  }
+    }
+  });
 }
 
-template <int D>
-void sweep(FlowBlock& b, const FlowParams& fp, bool dissipation, const Target& rc,
-           const Target& rd) {
-  const bool moving = !b.geo.omega[D].empty();
+// t[d]: the targets of direction d, nullptr when it is inactive.
+template <Diss K, bool Moving>
+void sweeps(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 3>& t) {
+  if (t[1])
+    t[0] ? march<1, true, true, K, Moving>(b, fp, t[0], t[1])
+         : march<1, false, true, K, Moving>(b, fp, nullptr, t[1]);
+  else if (t[0])
+    march<1, true, false, K, Moving>(b, fp, t[0], nullptr);
+  if (t[2]) march<2, false, true, K, Moving>(b, fp, nullptr, t[2]);
+}
+
+void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
+            const std::array<const Targets*, 3>& t) {
+  bool moving = false;
+  for (int d = 0; d < 3; ++d) moving = moving || (t[d] && !b.geo.omega[d].empty());
   const auto run = [&]<Diss K>() {
-    moving ? sweep<D, K, true>(b, fp, rc, rd) : sweep<D, K, false>(b, fp, rc, rd);
+    moving ? sweeps<K, true>(b, fp, t) : sweeps<K, false>(b, fp, t);
   };
   if (!dissipation)
     run.template operator()<Diss::None>();
@@ -461,28 +516,42 @@ void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
   for (auto& b : lv.blocks) {
     // Rc takes the convective differences. The dissipative ones go straight into Rd when β = 1;
     // otherwise they are summed in R (scratch) and the last direction blends
-    // Rd ← β D + (1 − β) Rd.
-    Target rc, rd;
-    for (int q = 0; q < NVAR; ++q) {
-      rc.acc[q] = b.Rc.c[q].data();
-      rc.blend[q] = nullptr;
-      rd.acc[q] = beta == 1 ? b.Rd.c[q].data() : b.R.c[q].data();
-      rd.blend[q] = nullptr;
-    }
+    // Rd ← β D + (1 − β) Rd. The first active direction writes, the others add.
+    std::array<Targets, 3> t;
+    std::array<const Targets*, 3> active{};
     int last = -1;
     for (int d = 0; d < 3; ++d)
       if (b.geo.active[d]) last = d;
+    bool first = true;
     for (int d = 0; d <= last; ++d) {
       if (!b.geo.active[d]) continue;
-      if (d == last && beta != 1)
-        for (int q = 0; q < NVAR; ++q) rd.blend[q] = b.Rd.c[q].data();
-      rd.beta = beta;
-      if (d == 0) sweep<0>(b, fp, dissipation, rc, rd);
-      if (d == 1) sweep<1>(b, fp, dissipation, rc, rd);
-      if (d == 2) sweep<2>(b, fp, dissipation, rc, rd);
-      rc.first = rd.first = false;
+      for (int q = 0; q < NVAR; ++q) {
+        t[d].c.acc[q] = b.Rc.c[q].data();
+        t[d].c.blend[q] = nullptr;
+        t[d].d.acc[q] = beta == 1 ? b.Rd.c[q].data() : b.R.c[q].data();
+        t[d].d.blend[q] = d == last && beta != 1 ? b.Rd.c[q].data() : nullptr;
+      }
+      t[d].c.first = t[d].d.first = first;
+      t[d].d.beta = beta;
+      active[d] = &t[d];
+      first = false;
     }
+    sweeps(b, fp, dissipation, active);
   }
+}
+
+const char* kernel_isa() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX2__)
+  return "AVX2";
+#elif defined(__AVX__)
+  return "AVX";
+#elif defined(__SSE2__)
+  return "SSE2";
+#else
+  return "scalar";
+#endif
 }
 
 }  // namespace sg

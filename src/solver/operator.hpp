@@ -40,4 +40,8 @@ void spectral_radii(Level& lv, const FlowParams& fp);
 // Expects fill_ghosts (and spectral_radii when dissipation is evaluated) to have run on W.
 void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta);
 
+// The widest vector instruction set these kernels were compiled for (STILLGRID_NATIVE), not what
+// the CPU offers: "AVX-512", "AVX2", "AVX", "SSE2" or "scalar".
+const char* kernel_isa();
+
 }  // namespace sg
