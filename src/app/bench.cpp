@@ -16,6 +16,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/peak.hpp"
 #include "core/error.hpp"
 #include "io/case_setup.hpp"
 #include "io/files.hpp"
@@ -188,11 +189,12 @@ void restore(Level& lv, const std::vector<Field>& s) {
 // Counting rules. Every distinct double array a loop touches costs 8 bytes per loop point, read
 // or written (a read-modify-write array counts twice); writes carry no write-allocate read, as in
 // the triad. Neighbours along i, j and k (W at l − s and r + s, S at c + s) are assumed to come
-// from cache: the j and k sweeps march along their direction one i line at a time and keep about
-// four i lines of W and p per plane live, the i sweep one line. The line buffers of the residual
-// sweep (cell velocities and sensors, one or two lines of face fluxes, 30 lines of nᵢ + 2
-// doubles per thread) live in L1 and are not memory traffic. Loops over boundary faces (ghost
-// states, ghost spectral radii) are O(n²) and left out. Flops are counted from the source with
+// from cache: the marches along j and k go one i line at a time and keep about four i lines of W
+// and p per plane live, and the i line that the j march sweeps first, with its Rc and Rd, is one
+// of them. The line buffers of the march (cell velocities and sensors, three lines of face
+// fluxes, 42 lines of nᵢ + 2 doubles per thread) live in L1 and are not memory traffic. Loops over
+// boundary faces (ghost states, ghost spectral radii) are O(n²) and left out. Flops are counted
+// from the source with
 // +, −, ×, ÷, √, |·|, max and pow one flop each (pow, ÷ and √ cost far more cycles than one); the
 // cube root of the directional scaling is counted as its three Halley steps.
 struct LoopCost {
@@ -204,16 +206,16 @@ struct LoopCost {
 };
 
 // Flops per loop point, counted from the source.
-constexpr double kPressureFlops = 9;     // p = (γ−1)(E − ½|m|²/ρ)
-constexpr double kCellStateFlops = 16;   // spectral_radii: 1/ρ, q, p, c
-constexpr double kRadiusFlops = 21;      // per direction: ½(S_c + S_c+s) 6, |q·S| + c|S| 15
-constexpr double kPowerFlops = 25;       // λ² and ∛ by three Halley steps (8 each)
-constexpr double kScalingFlops = 2;      // per direction: Σ_e λ_e^σ (1) and its ratio (1)
+constexpr double kPressureFlops = 9;    // p = (γ−1)(E − ½|m|²/ρ)
+constexpr double kCellStateFlops = 16;  // spectral_radii: 1/ρ, q, p, c
+constexpr double kRadiusFlops = 21;     // per direction: ½(S_c + S_c+s) 6, |q·S| + c|S| 15
+constexpr double kPowerFlops = 26;   // λ², ∛'s first guess (1) and three Halley steps (8 each)
+constexpr double kScalingFlops = 2;  // per direction: Σ_e λ_e^σ (1) and its ratio (1)
 constexpr double kCellLineFlops = 11;    // per cell and sweep: q = m/ρ (4), sensor ν (7)
 constexpr double kConvectiveFlops = 38;  // q·S twice (10), F(W)·S twice (18), ½ sum (10)
 constexpr double kJstFlops = 39;         // ε₂, ε₄ (4), ε₂ΔW − ε₄Δ³W (35)
 constexpr double kScalarFlops = 9;       // face λφ (4) and its product with the difference (5)
-constexpr double kMatrixFlops = 138;     // c² and |S|² with their roots (29), |A|X (102), φ (7)
+constexpr double kMatrixFlops = 118;     // c and |S| (9), |A|X (102), φ (7)
 constexpr double kDifferenceFlops = 2;   // per component: F(c + s) − F(c), added to R
 
 std::vector<LoopCost> residual_loops(const Layout& L, const std::array<bool, 3>& active,
@@ -228,21 +230,31 @@ std::vector<LoopCost> residual_loops(const Layout& L, const std::array<bool, 3>&
   // φ_d of all three.
   v.push_back({"spectral_radii", 1, NVAR + 3 * na, 6,
                kCellStateFlops + (kRadiusFlops + kPowerFlops + kScalingFlops) * na});
-  bool first = true;
-  for (int d = 0; d < 3; ++d) {
-    if (!active[d]) continue;
-    const std::string dn(1, "ijk"[d]);
-    // One fused sweep per direction. Its face side reads W (5), p, S_d (3) and φ_d (matrix) or
-    // λ_d and φ_d (scalar) once per face point; the cell quantities (q, ν) of the n_d + 2 cells
-    // of a line are counted with the n_d + 1 faces.
+  // The face side of a sweep reads W (5) and p once per face point, and per direction S_d (3)
+  // and φ_d (matrix) or λ_d and φ_d (scalar); the cell quantities (q, ν) of the n_d + 2 cells of
+  // a line are counted with the n_d + 1 faces. The cell side differences F(c + s) − F(c) of the
+  // line buffers into Rc and (β = 1) Rd: written by the first direction, added to by the others.
+  const int per_dir = 3 + (matrix ? 1 : 2);
+  const double face_flops =
+      kCellLineFlops + kConvectiveFlops + kJstFlops + (matrix ? kMatrixFlops : kScalarFlops);
+  // i and j in one march through each k plane: W, p read and Rc, Rd written back once for both
+  // (the i line's R is still in cache when the j faces add to it).
+  std::string ij;
+  double faces = 0;
+  for (int d = 0; d < 2; ++d)
+    if (active[d]) ij += "ij"[d], faces += L.faces(d).count() / cells;
+  const int nij = int(ij.size());
+  if (nij > 0) {
     v.push_back(
-        {"sweep " + dn + ": faces", L.faces(d).count() / cells, NVAR + 1 + 3 + (matrix ? 1 : 2), 0,
-         kCellLineFlops + kConvectiveFlops + kJstFlops + (matrix ? kMatrixFlops : kScalarFlops)});
-    // Its cell side: F(c + s) − F(c) of the line buffers into Rc and (β = 1) Rd, written by the
-    // first direction, read-modified-written by the others.
-    v.push_back({"sweep " + dn + ": Rc, Rd", 1, first ? 0 : 2 * NVAR, 2 * NVAR,
+        {"march " + ij + ": faces", faces / nij, NVAR + 1 + nij * per_dir, 0, nij * face_flops});
+    v.push_back({"march " + ij + ": Rc, Rd", 1, 0, 2 * NVAR,
+                 (1.0 + (nij - 1) * kDifferenceFlops) * 2 * NVAR});
+  }
+  if (active[2]) {
+    const bool first = nij == 0;
+    v.push_back({"march k: faces", L.faces(2).count() / cells, NVAR + 1 + per_dir, 0, face_flops});
+    v.push_back({"march k: Rc, Rd", 1, first ? 0 : 2 * NVAR, 2 * NVAR,
                  (first ? 1.0 : kDifferenceFlops) * 2 * NVAR});
-    first = false;
   }
   return v;
 }
@@ -374,21 +386,6 @@ std::string compiler() {
 #endif
 }
 
-// The widest vector instruction set the solver was compiled for (not what the CPU offers).
-std::string compiled_isa() {
-#if defined(__AVX512F__)
-  return "AVX-512";
-#elif defined(__AVX2__)
-  return "AVX2";
-#elif defined(__AVX__)
-  return "AVX";
-#elif defined(__SSE2__)
-  return "SSE2";
-#else
-  return "scalar";
-#endif
-}
-
 // 1, 5 and 15 minute load averages: other processes on the cores distort the timings (most of
 // all the multi-threaded ones, whose barriers wait for a descheduled thread).
 std::string load_average() {
@@ -511,6 +508,7 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
     fmt::print("{:<40} {:>12} {:>12} {:>14}\n", what, cell(k1), cell(kall), cell(kcpu));
   };
   row("triad bandwidth [GB/s] (24 B/element)", "triad_GBps_1thread", "triad_GBps", nullptr);
+  row("peak flop rate [GFLOP/s] (FMA = 2)", "peak_GFLOPs_1thread", "peak_GFLOPs", nullptr);
   row("residual, matrix diss. [ns/cell]", "residual_ns_per_cell_1thread", "residual_ns_per_cell",
       "residual_cpu_ns_per_cell_1thread");
   row("residual, scalar diss. [ns/cell]", "residual_scalar_ns_per_cell_1thread",
@@ -534,8 +532,11 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
       "  roofline bound (minimal bytes / triad, {}): {:.2f} ns/cell; measured residual is "
       "{:.1f}x it (target <= 3)\n",
       all, j["roofline_ns_per_cell"].get<double>(), j["residual_over_roofline"].get<double>());
-  fmt::print("  implementation bytes / triad ({}): {:.2f} ns/cell\n\n", all,
+  fmt::print("  implementation bytes / triad ({}): {:.2f} ns/cell\n", all,
              j["model_bytes_ns_per_cell"].get<double>());
+  fmt::print(
+      "  implementation flops / peak ({}): {:.2f} ns/cell; measured residual is {:.1f}x it\n\n",
+      all, j["flop_floor_ns_per_cell"].get<double>(), j["residual_over_flop_floor"].get<double>());
   fmt::print("memory per cell (3-level multigrid): {:.0f} B\n",
              j["memory_bytes_per_cell"].get<double>());
   fmt::print("1 vs {}: bit identical: {} (RK cycles: {}, W-cycle: {})\n", all,
@@ -626,6 +627,11 @@ int run_bench(const BenchOptions& o) {
     triad_1 = all > 1 ? tr.gbps(1, 10) : triad_all;
   }
 
+  fmt::print("stillgrid bench: peak flop rate ...\n");
+  std::fflush(stdout);
+  const PeakFlops peak_all = peak_flops(all, 5);
+  const PeakFlops peak_1 = all > 1 ? peak_flops(1, 5) : peak_all;
+
   fmt::print("stillgrid bench: building the {}³ block and 3 multigrid levels ...\n", n);
   std::fflush(stdout);
   set_threads(all);
@@ -660,7 +666,7 @@ int run_bench(const BenchOptions& o) {
   j["load_average_at_start"] = load_start;
   j["load_average_at_end"] = load_end;
   j["compiler"] = compiler();
-  j["compiled_isa"] = compiled_isa();
+  j["compiled_isa"] = kernel_isa();
   j["threads"] = all;
   j["cells"] = lv.cells;
   j["block_cells_per_direction"] = n;
@@ -671,15 +677,23 @@ int run_bench(const BenchOptions& o) {
   j["triad_note"] =
       "a = b + s*c, 3 arrays of 2^25 doubles, best of 10; 24 bytes per element "
       "(write-allocate not counted)";
+  j["peak_GFLOPs"] = peak_all.gflops;
+  j["peak_GFLOPs_1thread"] = peak_1.gflops;
+  j["peak_note"] = fmt::format(
+      "16 independent chains x = a*x + b per thread in {} ({} doubles per vector), a fused "
+      "multiply-add counted as 2 flops, best of 5",
+      peak_all.isa, peak_all.lanes);
   j["residual_bytes_per_cell_model"] = model.bytes;
   j["residual_bytes_per_cell_minimal"] = model.minimal_bytes;
   j["residual_flops_per_cell"] = model.flops;
   j["roofline_ns_per_cell"] = model.minimal_bytes / triad_all;  // B / (GB/s) = ns
   j["model_bytes_ns_per_cell"] = model.bytes / triad_all;
+  j["flop_floor_ns_per_cell"] = model.flops / peak_all.gflops;  // flop / (GFLOP/s) = ns
   j["residual_ns_per_cell"] = t_all.residual.wall;
   j["residual_ns_per_cell_1thread"] = t_1.residual.wall;
   j["residual_cpu_ns_per_cell_1thread"] = t_1.residual.cpu;
   j["residual_over_roofline"] = t_all.residual.wall / (model.minimal_bytes / triad_all);
+  j["residual_over_flop_floor"] = t_all.residual.wall / (model.flops / peak_all.gflops);
   j["residual_GFLOPs"] = model.flops / t_all.residual.wall;
   j["residual_GFLOPs_1thread"] = model.flops / t_1.residual.wall;
   j["residual_scalar_ns_per_cell"] = t_all.residual_scalar.wall;
