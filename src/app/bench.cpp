@@ -299,8 +299,10 @@ Timings time_solver(Multigrid& mg, const FlowParams& fp, const FlowParams& fp_sc
     return Seconds{ns * s.wall / share, ns * s.cpu / share};
   };
   Timings t;
-  t.residual = per_cell(best_seconds(8, [&] { evaluate_residual(lv, fp); }), 1);
-  t.residual_scalar = per_cell(best_seconds(4, [&] { evaluate_residual(lv, fp_scalar); }), 1);
+  // Best of many: with two threads one descheduled thread stalls the other at every barrier, and
+  // an evaluation takes only tens of milliseconds.
+  t.residual = per_cell(best_seconds(20, [&] { evaluate_residual(lv, fp); }), 1);
+  t.residual_scalar = per_cell(best_seconds(10, [&] { evaluate_residual(lv, fp_scalar); }), 1);
   // One stage = one fifth of a full RK cycle: the cycle's once-per-cycle work (copy to W0,
   // spectral radii, time step, RMS) is shared out over its five stages, three of which evaluate
   // the dissipation.
