@@ -104,7 +104,8 @@ class Triad {
   static constexpr long kChunk = 1L << 15;  // 256 KiB per array and chunk
   template <class F>
   void over(F&& f) {
-    par::for_lines(int(kElements / kChunk), [&](int l) { f(l * kChunk, (l + 1) * kChunk); });
+    par::for_lines(int(kElements / kChunk), kElements,
+                   [&](int l) { f(l * kChunk, (l + 1) * kChunk); });
   }
   std::unique_ptr<double[]> a_, b_, c_;
 };

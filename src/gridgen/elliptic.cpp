@@ -249,7 +249,7 @@ class Smoother {
   template <class F>
   static void for_lines(int count, long nodes_per_line, F&& f) {
     if (long(count) * nodes_per_line >= kParallelNodes) {
-      par::for_lines(count, f);
+      par::for_lines(count, long(count) * nodes_per_line, f);
     } else {
       for (int l = 0; l < count; ++l) f(l);
     }

@@ -25,6 +25,10 @@
 
 namespace sg::par {
 
+// Loops with fewer points than this run on the calling thread: opening a parallel region and
+// its barrier cost more than such a loop (the coarse multigrid levels, a 2D grid's boundary).
+inline constexpr long kMinParallelPoints = 4096;
+
 // Half-open box [lo, hi) of indices.
 struct Box {
   Index3 lo, hi;
@@ -39,7 +43,7 @@ template <class F>
 void for_each(const Box& b, F&& f) {
   const int nj = b.hi.j - b.lo.j, nk = b.hi.k - b.lo.k;
   const int lines = nj * nk;
-#pragma omp parallel for schedule(static) if (lines > 1 && b.count() > 4096)
+#pragma omp parallel for schedule(static) if (lines > 1 && b.count() > kMinParallelPoints)
   for (int line = 0; line < lines; ++line) {
     const int j = b.lo.j + line % nj, k = b.lo.k + line / nj;
 #pragma omp simd
@@ -50,23 +54,24 @@ void for_each(const Box& b, F&& f) {
 // Calls f(c) for every flat index c in [0, n) (whole-array sweeps).
 template <class F>
 void for_range(long n, F&& f) {
-#pragma omp parallel for simd schedule(static) if (n > 4096)
+#pragma omp parallel for simd schedule(static) if (n > kMinParallelPoints)
   for (long c = 0; c < n; ++c) f(c);
 }
 
-// Calls f(line_index) for n independent lines (e.g. tridiagonal solves).
+// Calls f(line_index) for n independent lines (e.g. tridiagonal solves) that hold `points` loop
+// points together.
 template <class F>
-void for_lines(int n, F&& f) {
-#pragma omp parallel for schedule(static) if (n > 1)
+void for_lines(int n, long points, F&& f) {
+#pragma omp parallel for schedule(static) if (n > 1 && points > kMinParallelPoints)
   for (int l = 0; l < n; ++l) f(l);
 }
 
 // Deterministic reduction: per-line partial sums combined in a fixed order, so the sum does not
 // depend on the number of threads.
 template <class T, class F>
-T sum_lines(int n, F&& f) {
+T sum_lines(int n, long points, F&& f) {
   std::vector<T> part(n);
-#pragma omp parallel for schedule(static) if (n > 8)
+#pragma omp parallel for schedule(static) if (n > 1 && points > kMinParallelPoints)
   for (int l = 0; l < n; ++l) part[l] = f(l);
   T s{};
   for (const T& p : part) s += p;

@@ -43,7 +43,7 @@ namespace {
 
 template <class F>
 void each_face_cell(const FaceView& v, F&& f) {
-  par::for_lines(v.nm, [&](int m) {
+  par::for_lines(v.nm, long(v.nl) * v.nm, [&](int m) {
     for (int l = 0; l < v.nl; ++l) f(l, m);
   });
 }
@@ -165,7 +165,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
     const int ni = L.n.i, nj = L.n.j;
     const real *r = b.W.c[0].data(), *mx = b.W.c[1].data(), *my = b.W.c[2].data(),
                *mz = b.W.c[3].data(), *e = b.W.c[4].data();
-    par::for_lines(nj * L.n.k, [&](int line) {
+    par::for_lines(nj * L.n.k, L.interior().count(), [&](int line) {
       const long c0 = L.idx(0, line % nj, line / nj);
       // Cell line buffers: q, c, Σ λ^σ and λ_d^σ per direction.
       real* m = line_scratch(std::size_t(8) * ni);
@@ -447,7 +447,7 @@ void march(FlowBlock& b, const FlowParams& fp, const Targets* ti, const Targets*
   const int ni = L.n.i, planes = L.n[T], nd = L.n[D];
   const int chunks = planes >= 8 ? 1 : std::min((8 + planes - 1) / planes, (ni + 15) / 16);
   const int width = (ni + chunks - 1) / chunks;
-  par::for_lines(planes * chunks, [&](int u) {
+  par::for_lines(planes * chunks, L.interior().count(), [&](int u) {
     const int i0 = (u % chunks) * width, n = std::min(width, ni - i0);
     if (n <= 0) return;
     LineBuffers buf(width);

@@ -40,7 +40,7 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
   const int chunk = d == 0 ? 16 : 64;  // lines per batch
   const int nchunks = (L.n[bd] + chunk - 1) / chunk;
   const long ws = L.stride(bd);
-  par::for_lines(nchunks * L.n[od], [&](int bt) {
+  par::for_lines(nchunks * L.n[od], L.interior().count(), [&](int bt) {
     thread_local std::vector<real> cp, inv, eps;  // scratch, allocated once per thread
     Index3 c0{0, 0, 0};
     c0[bd] = (bt % nchunks) * chunk;
@@ -102,7 +102,7 @@ real density_residual_rms(const Level& lv) {
   for (const auto& b : lv.blocks) {
     const Layout& L = b.lay();
     const int lines = L.n.j * L.n.k;
-    sum += par::sum_lines<real>(lines, [&](int line) {
+    sum += par::sum_lines<real>(lines, L.interior().count(), [&](int line) {
       const int j = line % L.n.j, k = line / L.n.j;
       real s = 0;
       for (int i = 0; i < L.n.i; ++i) {
