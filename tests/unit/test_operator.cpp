@@ -1,5 +1,6 @@
 // The spatial operator on grids built here: free-stream preservation on a perturbed curvilinear
-// multi-block grid with connections, and one BC giving identical results on all six faces.
+// multi-block grid with connections, one BC giving identical results on all six faces, and a 2D
+// slab giving the same residual whichever index direction is the thin one.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -175,5 +176,48 @@ TEST(Operator, BoundaryConditionIdenticalOnAllSixFaces) {
       for (std::size_t c = 0; c < results[0].size(); ++c)
         for (int q = 0; q < NVAR; ++q)
           EXPECT_NEAR(results[f][c][q], results[0][c][q], 1e-13) << "face " << f << " cell " << c;
+  }
+}
+
+// A 2D slab (one cell between two symmetry planes) gives the same residual whichever index
+// direction is the thin one: the residual marches skip the inactive direction, be it i, j or k.
+TEST(Operator, SlabSameWhicheverDirectionIsInactive) {
+  const Grid base = bump_channel(12, 6);
+  const Block& b0 = base.blocks[0];
+  for (auto kind : {DissipationParams::Kind::Scalar, DissipationParams::Kind::Matrix}) {
+    const FlowParams fp = params(kind, 1.0);
+    std::vector<std::vector<State>> results;  // per thin direction the residual of every cell
+    std::array<bool, 3> seen{};
+    for (const auto& q : proper_rotations()) {
+      const int thin = q.perm[2];
+      if (seen[thin]) continue;
+      seen[thin] = true;
+      Grid g;
+      g.blocks.push_back(rotate_block(b0, q));
+      for (const auto& p : base.patches)
+        g.patches.push_back(
+            {0, whole_face(g.blocks[0], rotate_side(q, p.range.side(b0))), p.type, p.name});
+      Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+      FlowBlock& b = lv.blocks[0];
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(b.geo.active[d], d != thin);
+      const Layout& L = b.lay();
+      for (int k = 0; k < L.n.k; ++k)
+        for (int j = 0; j < L.n.j; ++j)
+          for (int i = 0; i < L.n.i; ++i)
+            b.W.set(L.idx(i, j, k), smooth_state(b.geo.centre[b.interior_index(i, j, k)], fp.gas));
+      evaluate(lv, fp);
+      std::vector<State> r;
+      for (int j = 0; j < b0.cells.j; ++j)
+        for (int i = 0; i < b0.cells.i; ++i) {
+          const long c = L.idx(rotate_index(q, {i, j, 0}, b0.cells));
+          r.push_back(b.Rc.at(c) - b.Rd.at(c));
+        }
+      results.push_back(r);
+    }
+    ASSERT_EQ(results.size(), 3u);
+    for (std::size_t t = 1; t < 3; ++t)
+      for (std::size_t c = 0; c < results[0].size(); ++c)
+        for (int v = 0; v < NVAR; ++v)
+          EXPECT_NEAR(results[t][c][v], results[0][c][v], 1e-13) << "thin direction " << t;
   }
 }
