@@ -134,14 +134,61 @@ State smooth_state(Vec3 x, const Gas& gas) {
   return to_conservative(p, gas);
 }
 
+// The grid `base` (one block) with its block and patches rotated by q, from the smooth state at
+// the cell centres: the residual Rc − Rd of every cell of `base`, in base's cell order, and the
+// rotated block's active directions.
+struct RotatedResidual {
+  std::vector<State> r;
+  std::array<bool, 3> active;
+};
+
+RotatedResidual rotated_residual(const Grid& base, const IndexRotation& q, const FlowParams& fp) {
+  const Block& b0 = base.blocks[0];
+  Grid g;
+  g.blocks.push_back(rotate_block(b0, q));
+  for (const auto& p : base.patches)
+    g.patches.push_back(
+        {0, whole_face(g.blocks[0], rotate_side(q, p.range.side(b0))), p.type, p.name});
+  Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+  FlowBlock& b = lv.blocks[0];
+  const Layout& L = b.lay();
+  for (int k = 0; k < L.n.k; ++k)
+    for (int j = 0; j < L.n.j; ++j)
+      for (int i = 0; i < L.n.i; ++i)
+        b.W.set(L.idx(i, j, k), smooth_state(b.geo.centre[b.interior_index(i, j, k)], fp.gas));
+  evaluate(lv, fp);
+  RotatedResidual out{{}, b.geo.active};
+  for (int k = 0; k < b0.cells.k; ++k)
+    for (int j = 0; j < b0.cells.j; ++j)
+      for (int i = 0; i < b0.cells.i; ++i) {
+        const long c = L.idx(rotate_index(q, {i, j, k}, b0.cells));
+        out.r.push_back(b.Rc.at(c) - b.Rd.at(c));
+      }
+  return out;
+}
+
+// Every result equal to the first, cell by cell, to round-off.
+void expect_all_equal(const std::vector<std::vector<State>>& results, const char* what) {
+  for (std::size_t t = 1; t < results.size(); ++t)
+    for (std::size_t c = 0; c < results[0].size(); ++c)
+      for (int v = 0; v < NVAR; ++v)
+        EXPECT_NEAR(results[t][c][v], results[0][c][v], 1e-13) << what << " " << t << " cell " << c;
+}
+
 }  // namespace
 
 TEST(Operator, BoundaryConditionIdenticalOnAllSixFaces) {
-  Block base = mapped_block({6, 5, 4}, curved_map, "b");
-  perturb(base, 0.15, 7);
+  Grid base;
+  base.blocks.push_back(mapped_block({6, 5, 4}, curved_map, "b"));
+  perturb(base.blocks[0], 0.15, 7);
   const auto rots = proper_rotations();
   ASSERT_EQ(rots.size(), 24u);
   for (BcType wall : {BcType::Wall, BcType::Farfield}) {
+    // The BC under test on j = 0, far field elsewhere; rotated onto each of the six faces.
+    base.patches.clear();
+    for (int s = 0; s < 6; ++s)
+      base.patches.push_back({0, whole_face(base.blocks[0], Side(s)),
+                              Side(s) == Side::JMin ? wall : BcType::Farfield, "p"});
     const FlowParams fp = params(DissipationParams::Kind::Matrix);
     std::vector<std::vector<State>> results;  // per face the residual of every original cell
     std::array<bool, 6> seen{};
@@ -149,33 +196,10 @@ TEST(Operator, BoundaryConditionIdenticalOnAllSixFaces) {
       const Side target = rotate_side(q, Side::JMin);
       if (seen[int(target)]) continue;
       seen[int(target)] = true;
-      Grid g;
-      g.blocks.push_back(rotate_block(base, q));
-      for (int s = 0; s < 6; ++s)
-        g.patches.push_back({0, whole_face(g.blocks[0], Side(s)),
-                             Side(s) == target ? wall : BcType::Farfield, "p"});
-      Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
-      FlowBlock& b = lv.blocks[0];
-      const Layout& L = b.lay();
-      for (int k = 0; k < L.n.k; ++k)
-        for (int j = 0; j < L.n.j; ++j)
-          for (int i = 0; i < L.n.i; ++i)
-            b.W.set(L.idx(i, j, k), smooth_state(b.geo.centre[b.interior_index(i, j, k)], fp.gas));
-      evaluate(lv, fp);
-      std::vector<State> r;
-      for (int k = 0; k < base.cells.k; ++k)
-        for (int j = 0; j < base.cells.j; ++j)
-          for (int i = 0; i < base.cells.i; ++i) {
-            const long c = L.idx(rotate_index(q, {i, j, k}, base.cells));
-            r.push_back(b.Rc.at(c) - b.Rd.at(c));
-          }
-      results.push_back(r);
+      results.push_back(rotated_residual(base, q, fp).r);
     }
     ASSERT_EQ(results.size(), 6u);
-    for (std::size_t f = 1; f < 6; ++f)
-      for (std::size_t c = 0; c < results[0].size(); ++c)
-        for (int q = 0; q < NVAR; ++q)
-          EXPECT_NEAR(results[f][c][q], results[0][c][q], 1e-13) << "face " << f << " cell " << c;
+    expect_all_equal(results, "face");
   }
 }
 
@@ -183,7 +207,6 @@ TEST(Operator, BoundaryConditionIdenticalOnAllSixFaces) {
 // direction is the thin one: the residual marches skip the inactive direction, be it i, j or k.
 TEST(Operator, SlabSameWhicheverDirectionIsInactive) {
   const Grid base = bump_channel(12, 6);
-  const Block& b0 = base.blocks[0];
   for (auto kind : {DissipationParams::Kind::Scalar, DissipationParams::Kind::Matrix}) {
     const FlowParams fp = params(kind, 1.0);
     std::vector<std::vector<State>> results;  // per thin direction the residual of every cell
@@ -192,32 +215,11 @@ TEST(Operator, SlabSameWhicheverDirectionIsInactive) {
       const int thin = q.perm[2];
       if (seen[thin]) continue;
       seen[thin] = true;
-      Grid g;
-      g.blocks.push_back(rotate_block(b0, q));
-      for (const auto& p : base.patches)
-        g.patches.push_back(
-            {0, whole_face(g.blocks[0], rotate_side(q, p.range.side(b0))), p.type, p.name});
-      Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
-      FlowBlock& b = lv.blocks[0];
-      for (int d = 0; d < 3; ++d) EXPECT_EQ(b.geo.active[d], d != thin);
-      const Layout& L = b.lay();
-      for (int k = 0; k < L.n.k; ++k)
-        for (int j = 0; j < L.n.j; ++j)
-          for (int i = 0; i < L.n.i; ++i)
-            b.W.set(L.idx(i, j, k), smooth_state(b.geo.centre[b.interior_index(i, j, k)], fp.gas));
-      evaluate(lv, fp);
-      std::vector<State> r;
-      for (int j = 0; j < b0.cells.j; ++j)
-        for (int i = 0; i < b0.cells.i; ++i) {
-          const long c = L.idx(rotate_index(q, {i, j, 0}, b0.cells));
-          r.push_back(b.Rc.at(c) - b.Rd.at(c));
-        }
-      results.push_back(r);
+      const RotatedResidual rr = rotated_residual(base, q, fp);
+      for (int d = 0; d < 3; ++d) EXPECT_EQ(rr.active[d], d != thin);
+      results.push_back(rr.r);
     }
     ASSERT_EQ(results.size(), 3u);
-    for (std::size_t t = 1; t < 3; ++t)
-      for (std::size_t c = 0; c < results[0].size(); ++c)
-        for (int v = 0; v < NVAR; ++v)
-          EXPECT_NEAR(results[t][c][v], results[0][c][v], 1e-13) << "thin direction " << t;
+    expect_all_equal(results, "thin direction");
   }
 }
