@@ -190,10 +190,12 @@ void restore(Level& lv, const std::vector<Field>& s) {
 // Counting rules. Every distinct double array a loop touches costs 8 bytes per loop point, read
 // or written (a read-modify-write array counts twice); writes carry no write-allocate read, as in
 // the triad. Neighbours along i, j and k (W at l − s and r + s, S at c + s) are assumed to come
-// from cache: the marches along j and k go one i line at a time and keep about four i lines of W
-// and p per plane live, and the i line that the j march sweeps first, with its Rc and Rd, is one
-// of them. The line buffers of the march (cell velocities and sensors, three lines of face
-// fluxes, 42 lines of nᵢ + 2 doubles per thread) live in L1 and are not memory traffic. Loops over
+// from cache: the march goes one i line at a time along j through the k planes and keeps about
+// four i lines of W and p per plane live, in four planes (the k faces reach from k − 1 to k + 2),
+// and the i line whose Rc and Rd the j and k faces complete is one of them. The line buffers of
+// the march (cell velocities and sensors, three lines of face fluxes: 46 lines of nᵢ + 2 doubles
+// per thread) live in L1, and its plane of k-face fluxes (10 lines per j line) in L2 and L3;
+// neither is memory traffic. Loops over
 // boundary faces (ghost states, ghost spectral radii) are O(n²) and left out. Flops are counted
 // from the source with +, −, ×, ÷, √, |·|, max and pow one flop each (pow, ÷ and √ cost far more
 // cycles than one); the cube root of the directional scaling is counted as its first guess and
@@ -238,24 +240,21 @@ std::vector<LoopCost> residual_loops(const Layout& L, const std::array<bool, 3>&
   const int per_dir = 3 + (matrix ? 1 : 2);
   const double face_flops =
       kCellLineFlops + kConvectiveFlops + kJstFlops + (matrix ? kMatrixFlops : kScalarFlops);
-  // i and j in one march through each k plane: W, p read and Rc, Rd written back once for both
-  // (the i line's R is still in cache when the j faces add to it).
-  std::string ij;
-  double faces = 0;
-  for (int d = 0; d < 2; ++d)
-    if (active[d]) ij += "ij"[d], faces += L.faces(d).count() / cells;
-  const int nij = int(ij.size());
-  if (nij > 0) {
-    v.push_back(
-        {"march " + ij + ": faces", faces / nij, NVAR + 1 + nij * per_dir, 0, nij * face_flops});
-    v.push_back({"march " + ij + ": Rc, Rd", 1, 0, 2 * NVAR,
-                 (1.0 + (nij - 1) * kDifferenceFlops) * 2 * NVAR});
-  }
-  if (active[2]) {
-    const bool first = nij == 0;
-    v.push_back({"march k: faces", L.faces(2).count() / cells, NVAR + 1 + per_dir, 0, face_flops});
-    v.push_back({"march k: Rc, Rd", 1, first ? 0 : 2 * NVAR, 2 * NVAR,
-                 (first ? 1.0 : kDifferenceFlops) * 2 * NVAR});
+  // All active directions in one march: W, p read and Rc, Rd written once (a cell line's R is
+  // still in cache when its j and then its k differences add to it). The k faces compute the
+  // cell quantities of both of their cells, so those of every cell twice.
+  std::string dirs;
+  double faces = 0, march_flops = 0;
+  for (int d = 0; d < 3; ++d)
+    if (active[d]) {
+      dirs += "ijk"[d];
+      faces += L.faces(d).count() / cells;
+      march_flops += face_flops + (d == 2 ? kCellLineFlops : 0);
+    }
+  if (na > 0) {
+    v.push_back({"march " + dirs + ": faces", faces / na, NVAR + 1 + na * per_dir, 0, march_flops});
+    v.push_back({"march " + dirs + ": Rc, Rd", 1, 0, 2 * NVAR,
+                 (1.0 + (na - 1) * kDifferenceFlops) * 2 * NVAR});
   }
   return v;
 }

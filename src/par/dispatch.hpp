@@ -29,6 +29,15 @@ namespace sg::par {
 // its barrier cost more than such a loop (the coarse multigrid levels, a 2D grid's boundary).
 inline constexpr long kMinParallelPoints = 4096;
 
+inline int threads() {
+  return omp_get_max_threads();
+}
+
+// How many threads a loop of `points` loop points runs on.
+inline int workers(long points) {
+  return points > kMinParallelPoints ? threads() : 1;
+}
+
 // Half-open box [lo, hi) of indices.
 struct Box {
   Index3 lo, hi;
@@ -76,10 +85,6 @@ T sum_lines(int n, long points, F&& f) {
   T s{};
   for (const T& p : part) s += p;
   return s;
-}
-
-inline int threads() {
-  return omp_get_max_threads();
 }
 
 }  // namespace sg::par

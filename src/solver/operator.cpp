@@ -246,17 +246,17 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// The residual sweep. Per direction D every face flux is computed once and differenced into the
-// two cells it separates while it is still in a line buffer (L1): no face arrays, no separate
-// accumulation passes. The quantities of a cell that both of its D-faces need (the velocity
-// q = m/ρ of the convective projection and the pressure sensor ν) are computed once per sweep
+// The residual sweep. Every face flux is computed once and differenced into the two cells it
+// separates while it is still in a buffer: no face-flux arrays in memory, no separate
+// accumulation passes. The quantities of a cell that both of its d-faces need (the velocity
+// q = m/ρ of the convective projection and the pressure sensor ν) are computed once per face line
 // into cell line buffers. Inner loops run along i (contiguous) and are vectorisable; the kind of
 // dissipation and a moving grid are template parameters, so they hold no branches.
 //
-//   i and j: one march along j through each k plane, the i faces of a cell line swept just
-//     before the j faces that follow it (so R is read from memory and written back once for
-//     both);
-//   k: a march along k through each j plane.
+// The three directions go in one march along j through the k planes, so that W is read, and Rc
+// and Rd are written, once per evaluation: per cell line its i faces, then the j faces that
+// complete it, then the k faces above it, whose fluxes a plane buffer keeps for the cell line
+// above (see march).
 
 enum class Diss { None, FirstOrder, Scalar, Matrix };
 
@@ -391,23 +391,32 @@ SG_INLINE inline void difference(const Target& rc, const Target& rd, long c0, co
     for (int q = 0; q < NVAR; ++q) difference(rd, q, c0, hi.d[q], lo.d[q], n);
 }
 
-// Carves a scratch block into cell lines and face lines of width w: two of each for the march
-// along D, one of each (two wider) for the i line of the fused i-j march.
+// Carves the per-thread scratch into lines of width w (two wider than w): cell lines 0 and 1
+// (the j faces' lower and upper cells), 2 (the i line, or the k faces' lower cells) and 3 (the k
+// faces' upper cells); face lines 0 and 1 (j) and 2 (i, or k); and nb face lines `below`, one
+// per j line of a plane, for the k faces under the cell lines the march reaches next.
 struct LineBuffers {
-  CellLine cell[3];
+  CellLine cell[4];
   FaceLine face[3];
-  static constexpr int kArrays = 3 * 4 + 3 * 2 * NVAR;
-  explicit LineBuffers(int w) {
-    real* m = line_scratch(std::size_t(kArrays) * (w + 2));
+  FaceLine* below = nullptr;
+  LineBuffers(int w, int nb) {
+    const std::size_t wl = std::size_t(w) + 2;
+    real* m = line_scratch(wl * (4 * 4 + (3 + std::size_t(nb)) * 2 * NVAR));
     for (auto& c : cell) {
-      c = {m, m + w + 2, m + 2 * (w + 2), m + 3 * (w + 2)};
-      m += 4 * (w + 2);
+      c = {m, m + wl, m + 2 * wl, m + 3 * wl};
+      m += 4 * wl;
     }
-    for (auto& f : face)
+    const auto carve = [&](FaceLine& f) {
       for (int q = 0; q < NVAR; ++q) {
-        f.c[q] = m, m += w + 2;
-        f.d[q] = m, m += w + 2;
+        f.c[q] = m, m += wl;
+        f.d[q] = m, m += wl;
       }
+    };
+    for (auto& f : face) carve(f);
+    thread_local std::vector<FaceLine> lines;  // grown on the first pass over a level only
+    if (lines.size() < std::size_t(nb)) lines.resize(nb);
+    below = lines.data();
+    for (int j = 0; j < nb; ++j) carve(below[j]);
   }
 };
 
@@ -428,55 +437,78 @@ struct Targets {
   Target c, d;
 };
 
-// March along D (1 or 2) through each plane normal to T = 3 − D, the planes split along i when
-// there are fewer than 8 (a 2D slab, one k plane) so that every thread has work; the split
-// depends on the block only, never on the thread count. Per step jd the face line at jd is
-// differenced with the one at jd − 1 into cell line jd − 1, and the cell line at jd becomes the
-// left one of the next face line. With I (D = 1 only) each step first sweeps the i faces of cell
-// line jd (cells i0 − 1..i0 + n → faces i0..i0 + n → cells i0..i0 + n − 1), so that the j faces
-// at jd + 1 add to a line of R that is still in cache: every cell still takes its i, then its j
-// differences. A face on a chunk boundary is computed by both chunks, to the same bits.
-template <int D, bool I, bool Dir, Diss K, bool Moving>
-void march(FlowBlock& b, const FlowParams& fp, const Targets* ti, const Targets* td) {
-  static_assert(D == 1 || (D == 2 && !I));
-  constexpr int T = 3 - D;
+// The march of one block over the active directions I, J, Kd (targets t[0], t[1], t[2]). A unit
+// of work is a run of consecutive k planes (as many runs as threads when the k faces are active,
+// else one per plane) and, when there are fewer than 8 planes (a 2D slab), a chunk of i, so that
+// every thread has work. Through each plane k the march goes along j; at step jd
+//   i: the i faces of cell line jd (cells i0 − 1..i0 + n → faces i0..i0 + n → cells
+//      i0..i0 + n − 1) go into R, the line's first differences;
+//   j: the face line at jd is differenced with the one at jd − 1 into cell line jd − 1, whose R
+//      is still in cache;
+//   k: the cell line just completed in i and j takes the k faces above it minus those below,
+//      which `below` has kept since plane k − 1; the ones above take their place.
+// So every cell takes its i, then its j, then its k differences, whatever the units. A face on a
+// unit boundary (an i face between chunks, the k faces under a run's first plane) is computed by
+// both units, to the same bits: results do not depend on the number of threads.
+template <bool I, bool J, bool Kd, Diss K, bool Moving>
+void march(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 3>& t) {
   const Layout& L = b.lay();
-  const long s = L.stride(D);
-  const SweepIn a = Dir ? sweep_inputs(b, D, Moving) : SweepIn{};
+  const long sj = L.stride(1), sk = L.stride(2);
   const SweepIn ai = I ? sweep_inputs(b, 0, Moving) : SweepIn{};
-  const int ni = L.n.i, planes = L.n[T], nd = L.n[D];
-  const int chunks = planes >= 8 ? 1 : std::min((8 + planes - 1) / planes, (ni + 15) / 16);
+  const SweepIn aj = J ? sweep_inputs(b, 1, Moving) : SweepIn{};
+  const SweepIn ak = Kd ? sweep_inputs(b, 2, Moving) : SweepIn{};
+  const int ni = L.n.i, nj = L.n.j, nk = L.n.k;
+  const long points = L.interior().count();
+  const int chunks = nk >= 8 ? 1 : std::min((8 + nk - 1) / nk, (ni + 15) / 16);
   const int width = (ni + chunks - 1) / chunks;
-  par::for_lines(planes * chunks, L.interior().count(), [&](int u) {
+  const int runs = Kd ? std::clamp(par::workers(points) / chunks, 1, nk) : nk;
+  par::for_lines(runs * chunks, points, [&](int u) {
     const int i0 = (u % chunks) * width, n = std::min(width, ni - i0);
     if (n <= 0) return;
-    LineBuffers buf(width);
-    auto at = [&](int jd) {
-      Index3 c{i0, 0, 0};
-      c[D] = jd;
-      c[T] = u / chunks;
-      return L.idx(c);
+    const int run = u / chunks;
+    const int k0 = int(long(run) * nk / runs), k1 = int(long(run + 1) * nk / runs);
+    LineBuffers buf(width, Kd ? nj : 0);
+    const auto at = [&](int j, int k) { return L.idx(i0, j, k); };
+    // The fluxes of the k faces under cell line (j, k) into f.
+    const auto k_faces = [&](int j, int k, const FaceLine& f) SG_INLINE {
+      cell_line<K>(ak, at(j, k - 1), sk, n, buf.cell[2]);
+      cell_line<K>(ak, at(j, k), sk, n, buf.cell[3]);
+      face_line<K, Moving>(ak, fp, at(j, k), sk, n, buf.cell[2], buf.cell[3], f);
     };
-    if constexpr (Dir) cell_line<K>(a, at(-1), s, n, buf.cell[0]);
-    for (int jd = 0; jd <= nd; ++jd) {
-      const long r0 = at(jd);
-      if constexpr (I) {
-        if (jd < nd) {
-          // Cell i at buffer index i − i0 + 1: face i has its left cell at i − i0, its right at
-          // i − i0 + 1.
-          const CellLine& cl = buf.cell[2];
-          cell_line<K>(ai, r0 - 1, 1, n + 2, cl);
-          const CellLine cr{cl.u + 1, cl.v + 1, cl.w + 1, cl.nu + 1};
-          face_line<K, Moving>(ai, fp, r0, 1, n + 1, cl, cr, buf.face[2]);
-          difference<K>(ti->c, ti->d, r0, buf.face[2].shifted(1), buf.face[2], n);
+    const auto k_step = [&](int j, int k) SG_INLINE {
+      k_faces(j, k + 1, buf.face[2]);
+      difference<K>(t[2]->c, t[2]->d, at(j, k), buf.face[2], buf.below[j], n);
+      std::swap(buf.below[j], buf.face[2]);
+    };
+    if constexpr (Kd)
+      for (int j = 0; j < nj; ++j) k_faces(j, k0, buf.below[j]);
+    for (int k = k0; k < k1; ++k) {
+      if constexpr (J) cell_line<K>(aj, at(-1, k), sj, n, buf.cell[0]);
+      for (int jd = 0; jd <= nj; ++jd) {
+        const long r0 = at(jd, k);
+        if constexpr (I) {
+          if (jd < nj) {
+            // Cell i at buffer index i − i0 + 1: face i has its left cell at i − i0, its right
+            // at i − i0 + 1.
+            const CellLine& cl = buf.cell[2];
+            cell_line<K>(ai, r0 - 1, 1, n + 2, cl);
+            const CellLine cr{cl.u + 1, cl.v + 1, cl.w + 1, cl.nu + 1};
+            face_line<K, Moving>(ai, fp, r0, 1, n + 1, cl, cr, buf.face[2]);
+            difference<K>(t[0]->c, t[0]->d, r0, buf.face[2].shifted(1), buf.face[2], n);
+          }
         }
-      }
-      if constexpr (Dir) {
-        cell_line<K>(a, r0, s, n, buf.cell[1]);
-        face_line<K, Moving>(a, fp, r0, s, n, buf.cell[0], buf.cell[1], buf.face[1]);
-        if (jd > 0) difference<K>(td->c, td->d, r0 - s, buf.face[1], buf.face[0], n);
-        std::swap(buf.cell[0], buf.cell[1]);
-        std::swap(buf.face[0], buf.face[1]);
+        if constexpr (J) {
+          cell_line<K>(aj, r0, sj, n, buf.cell[1]);
+          face_line<K, Moving>(aj, fp, r0, sj, n, buf.cell[0], buf.cell[1], buf.face[1]);
+          if (jd > 0) {
+            difference<K>(t[1]->c, t[1]->d, r0 - sj, buf.face[1], buf.face[0], n);
+            if constexpr (Kd) k_step(jd - 1, k);
+          }
+          std::swap(buf.cell[0], buf.cell[1]);
+          std::swap(buf.face[0], buf.face[1]);
+        } else if constexpr (Kd) {
+          if (jd < nj) k_step(jd, k);
+        }
       }
     }
   });
@@ -485,12 +517,25 @@ void march(FlowBlock& b, const FlowParams& fp, const Targets* ti, const Targets*
 // t[d]: the targets of direction d, nullptr when it is inactive.
 template <Diss K, bool Moving>
 void sweeps(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 3>& t) {
-  if (t[1])
-    t[0] ? march<1, true, true, K, Moving>(b, fp, t[0], t[1])
-         : march<1, false, true, K, Moving>(b, fp, nullptr, t[1]);
-  else if (t[0])
-    march<1, true, false, K, Moving>(b, fp, t[0], nullptr);
-  if (t[2]) march<2, false, true, K, Moving>(b, fp, nullptr, t[2]);
+  const auto run = [&]<bool I, bool J, bool Kd>() { march<I, J, Kd, K, Moving>(b, fp, t); };
+  switch ((t[0] ? 1 : 0) | (t[1] ? 2 : 0) | (t[2] ? 4 : 0)) {
+    case 1:
+      return run.template operator()<true, false, false>();
+    case 2:
+      return run.template operator()<false, true, false>();
+    case 3:
+      return run.template operator()<true, true, false>();
+    case 4:
+      return run.template operator()<false, false, true>();
+    case 5:
+      return run.template operator()<true, false, true>();
+    case 6:
+      return run.template operator()<false, true, true>();
+    case 7:
+      return run.template operator()<true, true, true>();
+    default:
+      return;  // no active direction
+  }
 }
 
 void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
