@@ -29,12 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The number of threads of the dispatcher's parallel loops. par:: only reports it; the bench is the
-// one place that changes it, to time one thread against all of them.
-void set_threads(int n) {
-  omp_set_num_threads(n);
-}
-
 // CPU time of the calling thread. With one thread it is the solver's own time, free of the time
 // the thread spent descheduled, so it stays meaningful on a machine shared with other work.
 double thread_cpu_seconds() {
@@ -85,7 +79,7 @@ class Triad {
 
   // Best of `reps` timed sweeps, in GB/s (10^9 bytes per second).
   double gbps(int threads, int reps) {
-    set_threads(threads);
+    par::set_threads(threads);
     const double s = 3;
     double* __restrict a = a_.get();
     const double* __restrict b = b_.get();
@@ -292,7 +286,7 @@ struct Timings {
 
 Timings time_solver(Multigrid& mg, const FlowParams& fp, const FlowParams& fp_scalar,
                     const RkParams& rk, int threads) {
-  set_threads(threads);
+  par::set_threads(threads);
   Level& lv = mg.fine();
   const double ns = 1e9 / double(lv.cells);
   auto per_cell = [&](Seconds s, double share) {
@@ -349,7 +343,7 @@ ThreadCheck check_threads(Multigrid& mg, const FlowParams& fp, const RkParams& r
   Level& lv = mg.fine();
   const std::vector<Field> start = snapshot(lv);
   auto run = [&](int threads, const std::function<void()>& advance) {
-    set_threads(threads);
+    par::set_threads(threads);
     restore(lv, start);
     advance();
     return snapshot(lv);
@@ -420,7 +414,7 @@ void register_kernel(const std::string& name, KernelContext& ctx, int all,
                      std::function<void()> kernel, bool restore_state) {
   auto* bm = benchmark::RegisterBenchmark(
       name.c_str(), [&ctx, kernel, restore_state](benchmark::State& st) {
-        set_threads(int(st.range(0)));
+        par::set_threads(int(st.range(0)));
         for (auto _ : st) {
           if (restore_state) {  // rk_cycle advances W: every iteration from the same state
             st.PauseTiming();
@@ -484,7 +478,7 @@ int run_kernels(const BenchOptions& o, int n, int all) {
              ctx.cells, all, cpu_model());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  set_threads(all);
+  par::set_threads(all);
   return 0;
 }
 
@@ -636,7 +630,7 @@ int run_bench(const BenchOptions& o) {
 
   fmt::print("stillgrid bench: building the {}³ block and 3 multigrid levels ...\n", n);
   std::fflush(stdout);
-  set_threads(all);
+  par::set_threads(all);
   const Grid grid = bench_grid(n);
   Multigrid mg(grid, "bench grid", fp, rk, {3, 2});
   Level& lv = mg.fine();
@@ -652,7 +646,7 @@ int run_bench(const BenchOptions& o) {
   std::fflush(stdout);
   const Timings t_all = time_solver(mg, fp, fp_scalar, rk, all);
   const Timings t_1 = all > 1 ? time_solver(mg, fp, fp_scalar, rk, 1) : t_all;
-  set_threads(all);
+  par::set_threads(all);
   const std::string load_end = load_average();
   std::string state = "ok";
   try {

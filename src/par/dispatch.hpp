@@ -33,6 +33,12 @@ inline int threads() {
   return omp_get_max_threads();
 }
 
+// Sets the number of threads of the parallel loops: for the bench, to time one thread against
+// all of them, and for the tests that check that results do not depend on it.
+inline void set_threads(int n) {
+  omp_set_num_threads(n);
+}
+
 // How many threads a loop of `points` loop points runs on.
 inline int workers(long points) {
   return points > kMinParallelPoints ? threads() : 1;

@@ -1,6 +1,7 @@
 // The spatial operator on grids built here: free-stream preservation on a perturbed curvilinear
-// multi-block grid with connections, one BC giving identical results on all six faces, and a 2D
-// slab giving the same residual whichever index direction is the thin one.
+// multi-block grid with connections, one BC giving identical results on all six faces, a 2D slab
+// giving the same residual whichever index direction is the thin one, and the same bits for any
+// number of threads.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -222,4 +223,55 @@ TEST(Operator, SlabSameWhicheverDirectionIsInactive) {
     ASSERT_EQ(results.size(), 3u);
     expect_all_equal(results, "thin direction");
   }
+}
+
+// The residual of a block large enough to be split between threads (more than
+// par::kMinParallelPoints cells) is the same to the last bit with 1 to 4 threads: the march splits
+// the k planes into one run per thread and recomputes the k faces under each run's first plane,
+// and a block of fewer than 8 planes is split along i as well. Both dissipations, and β < 1 (the
+// dissipation blended on the last direction).
+TEST(Operator, ResidualSameBitsForAnyThreadCount) {
+  const int threads_before = par::threads();
+  for (const Index3 n : {Index3{24, 20, 18}, Index3{80, 16, 4}}) {
+    Grid g;
+    g.blocks.push_back(mapped_block(n, curved_map));
+    perturb(g.blocks[0], 0.2, 5);
+    all_faces(g, 0, BcType::Farfield);
+    g.patches[0].type = BcType::Wall;
+    for (auto kind : {DissipationParams::Kind::Scalar, DissipationParams::Kind::Matrix})
+      for (real beta : {1.0, 0.56}) {
+        const FlowParams fp = params(kind);
+        std::vector<std::array<Field, 2>> results;
+        for (int threads = 1; threads <= 4; ++threads) {
+          par::set_threads(threads);
+          Level lv = make_fine_level(g, "test", fp.inf, fp.gas);
+          FlowBlock& b = lv.blocks[0];
+          const Layout& L = b.lay();
+          // A smooth non-uniform state, so that the pressure switch and the limiters act.
+          for (int k = 0; k < L.n.k; ++k)
+            for (int j = 0; j < L.n.j; ++j)
+              for (int i = 0; i < L.n.i; ++i) {
+                const long c = L.idx(i, j, k);
+                const real f = 1 + 0.2 * std::sin(0.7 * i + 0.3 * j) * std::cos(0.5 * k - 0.2 * i);
+                Primitive s = fp.inf;
+                s.rho *= f;
+                s.p *= f * f;
+                s.q.y += 0.1 * (f - 1);
+                b.W.set(c, to_conservative(s, fp.gas));
+              }
+          for (int q = 0; q < NVAR; ++q) std::fill(b.Rd.c[q].begin(), b.Rd.c[q].end(), 0.25);
+          fill_ghosts(lv, fp);
+          spectral_radii(lv, fp);
+          residual(lv, fp, true, beta);
+          results.push_back({b.Rc, b.Rd});
+        }
+        for (std::size_t t = 1; t < results.size(); ++t)
+          for (int part = 0; part < 2; ++part)
+            for (int q = 0; q < NVAR; ++q)
+              EXPECT_TRUE(results[t][part].c[q] == results[0][part].c[q])
+                  << n.i << "x" << n.j << "x" << n.k << ", " << t + 1 << " threads, "
+                  << (part ? "Rd" : "Rc") << " component " << q << ", beta " << beta;
+      }
+  }
+  par::set_threads(threads_before);
 }
