@@ -254,7 +254,7 @@ namespace {
 // dissipation and a moving grid are template parameters, so they hold no branches.
 //
 // The three directions go in one march along j through the k planes, so that W is read, and Rc
-// and Rd are written, once per evaluation: per cell line its i faces, then the j faces that
+// and Rd are written, once per call: per cell line its i faces, then the j faces that
 // complete it, then the k faces above it, whose fluxes a plane buffer keeps for the cell line
 // above (see march).
 
