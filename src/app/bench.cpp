@@ -189,11 +189,10 @@ void restore(Level& lv, const std::vector<Field>& s) {
 // and the i line whose Rc and Rd the j and k faces complete is one of them. The line buffers of
 // the march (cell velocities and sensors, three lines of face fluxes: 46 lines of nᵢ + 2 doubles
 // per thread) live in L1, and its plane of k-face fluxes (10 lines per j line) in L2 and L3;
-// neither is memory traffic. Loops over
-// boundary faces (ghost states, ghost spectral radii) are O(n²) and left out. Flops are counted
-// from the source with +, −, ×, ÷, √, |·|, max and pow one flop each (pow, ÷ and √ cost far more
-// cycles than one); the cube root of the directional scaling is counted as its first guess and
-// three Halley steps.
+// neither is memory traffic. Loops over boundary faces (ghost states, ghost spectral radii) are
+// O(n²) and left out. Flops are counted from the source with +, −, ×, ÷, √, |·|, max and pow one
+// flop each (pow, ÷ and √ cost far more cycles than one); the cube root of the directional
+// scaling is counted as its first guess and three Halley steps.
 struct LoopCost {
   std::string loop;
   double extent;      // loop points per interior cell (ghost layers and the extra face included)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -540,8 +541,13 @@ void sweeps(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*,
 
 void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
             const std::array<const Targets*, 3>& t) {
-  bool moving = false;
-  for (int d = 0; d < 3; ++d) moving = moving || (t[d] && !b.geo.omega[d].empty());
+  // A moving grid has face volume rates on every active direction (the march reads them for all
+  // directions or for none).
+  bool moving = false, fixed = false;
+  for (int d = 0; d < 3; ++d)
+    if (t[d]) (b.geo.omega[d].empty() ? fixed : moving) = true;
+  if (moving && fixed)
+    throw std::logic_error("residual: face volume rates on some active directions only");
   const auto run = [&]<Diss K>() {
     moving ? sweeps<K, true>(b, fp, t) : sweeps<K, false>(b, fp, t);
   };
