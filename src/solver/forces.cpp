@@ -9,9 +9,10 @@ namespace {
 
 // Calls f(S, p, centre, patch) for every wall face: S the face area vector into the fluid (the
 // grid face, or on a transpiration wall the displaced normal on the mean face area,
-// docs/theory.md §7), p the first interior cell's pressure.
+// docs/theory.md §7), p the first interior cell's pressure, from its state (the loads need no
+// fill_ghosts before them, and a state just restored from a checkpoint gives the same loads).
 template <class F>
-void each_wall_face(const Level& lv, F&& f) {
+void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
   for (const auto& bf : lv.boundaries) {
     if (bf.type != BcType::Wall) continue;
     const FlowBlock& b = lv.blocks[bf.view.block];
@@ -22,7 +23,7 @@ void each_wall_face(const Level& lv, F&& f) {
         const int fi = l + v.nl * m;
         const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
                                          : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
-        f(S, b.p[v.interior(l, m, 1)], bf.centre[fi], bf.name);
+        f(S, pressure(b.W.at(v.interior(l, m, 1)), gas), bf.centre[fi], bf.name);
       }
   }
 }
@@ -31,7 +32,7 @@ void each_wall_face(const Level& lv, F&& f) {
 
 Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref) {
   Forces f;
-  each_wall_face(lv, [&](Vec3 S, real p, Vec3 x, const std::string&) {
+  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3 x, const std::string&) {
     const Vec3 dF = -(p - fp.inf.p) * S;
     f.force += dF;
     f.moment += cross(x - ref.moment_point, dF);
@@ -50,7 +51,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
                                      const std::vector<std::vector<Vec3>>& phi) {
   std::vector<real> Q(phi.size(), 0.0);
   std::size_t f = 0;
-  each_wall_face(lv, [&](Vec3 S, real p, Vec3, const std::string&) {
+  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3, const std::string&) {
     const Vec3 dF = -(p - fp.inf.p) * S;
     for (std::size_t i = 0; i < phi.size(); ++i) Q[i] += dot(dF, phi[i][f]);
     ++f;
@@ -62,7 +63,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
 
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   std::vector<SurfacePoint> pts;
-  each_wall_face(lv, [&](Vec3 S, real p, Vec3 x, const std::string& name) {
+  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3 x, const std::string& name) {
     pts.push_back({x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf), name});
   });
   return pts;

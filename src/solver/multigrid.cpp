@@ -479,7 +479,6 @@ void Multigrid::set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_
 real Multigrid::cycle() {
   const real rms = cycle_at(0);
   if (fp_[0].vortex.enabled) {
-    fill_ghosts(lv_[0], fp_[0]);
     const Forces f = integrate_forces(lv_[0], fp_[0], ref_);
     // Γ = L'/(ρ∞|q∞|) = ½ |q∞| c CL, with L' the lift per unit span and c the reference chord.
     const real gamma = 0.5 * norm(fp_[0].inf.q) * ref_.length * f.CL;

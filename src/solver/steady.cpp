@@ -34,7 +34,6 @@ void run_steady(SteadyResult& res, Level& fine, const FlowParams& fp, const Refe
     rec.cycle = n;
     rec.residual = r;
     rec.drop = r > 0 && first > 0 ? std::log10(first / r) : 0;
-    fill_ghosts(fine, fp);  // pressure of the updated state for the loads
     rec.forces = integrate_forces(fine, fp, ref);
     rec.seconds = elapsed();
     res.history.push_back(rec);

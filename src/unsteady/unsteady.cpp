@@ -136,7 +136,6 @@ StepRecord UnsteadySolver::step() {
   for (int it = 1; it <= up_.inner_cycles; ++it) {
     const real r = mg_.cycle();
     check_state(mg_.fine(), fp_.gas);
-    fill_ghosts(mg_.fine(), fp_);
     rec.forces = integrate_forces(mg_.fine(), fp_, ref_);
     if (it == 1) first = r;
     rec.inner = it;

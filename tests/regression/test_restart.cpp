@@ -139,6 +139,18 @@ void expect_same_results(const std::string& ref, const std::string& dir,
   }
 }
 
+// Restarted from the checkpoint of its end, a copy `done` of the finished run `ref` does no
+// more work and writes the same results again (loads from the restored state, not a stale cache).
+void expect_finished_run_restarts_the_same(const std::string& case_dir,
+                                           const std::vector<std::string>& sets,
+                                           const std::string& ref, const std::string& done,
+                                           const std::vector<std::string>& files) {
+  fs::copy(ref, done);
+  ASSERT_EQ(run(case_dir, sets, {"-q", "--restart", done}, done + ".log"), 0)
+      << slurp(done + ".log");
+  expect_same_results(ref, done, files);
+}
+
 // A kill time that falls inside the run: at most `fraction` of the uninterrupted run's `key`
 // seconds (its summary.json), so that a fast machine cannot finish the run first.
 int window_ms(const std::string& ref, const char* key, double fraction) {
@@ -182,6 +194,8 @@ TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
   ASSERT_EQ(run(kSteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
   expect_same_results(ref, dir, {"history.csv", "surface.csv"});
+  expect_finished_run_restarts_the_same(kSteady, sets, ref, path("done"),
+                                        {"history.csv", "surface.csv"});
 }
 
 TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
@@ -190,19 +204,23 @@ TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
                                   "time.periods=3", "time.inner_cycles=15"});
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  kill_after(kUnsteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin", random_ms(0, 150),
-             path("kill1.log"));
+  // The first steady checkpoint comes at cycle 10 of 150, the first unsteady one after step 1 of
+  // 24: each kill falls within the stage that is under way.
+  kill_after(kUnsteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin",
+             random_ms(0, window_ms(ref, "wall_seconds", 0.6)), path("kill1.log"));
   std::printf("  restarting after steady cycle %d\n",
               sg::read_checkpoint(dir + "/checkpoint.bin").steady.cycles);
-  kill_after(kUnsteady, sets, {"-q", "--restart", dir}, dir + "/history.csv", random_ms(0, 500),
-             path("kill2.log"));
+  kill_after(kUnsteady, sets, {"-q", "--restart", dir}, dir + "/history.csv",
+             random_ms(0, window_ms(ref, "unsteady_wall_seconds", 0.6)), path("kill2.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   std::printf("  restarting after %s %d\n", ck.unsteady ? "physical step" : "steady cycle",
               ck.unsteady ? ck.state.step : ck.steady.cycles);
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
-  expect_same_results(ref, dir,
-                      {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
+  const std::vector<std::string> files = {"steady_history.csv", "history.csv", "cp_harmonics.csv",
+                                          "surface.csv"};
+  expect_same_results(ref, dir, files);
+  expect_finished_run_restarts_the_same(kUnsteady, sets, ref, path("done"), files);
 }
 
 TEST_F(Restart, SigtermStopsCleanlyAndTheCommandPrintedResumes) {
@@ -260,8 +278,10 @@ TEST_F(Restart, SigintInTheUnsteadyStageStopsAndResumesBitIdentical) {
   EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.state.step + 1));
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("resume.log")), 0)
       << slurp(path("resume.log"));
-  expect_same_results(ref, dir,
-                      {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
+  const std::vector<std::string> files = {"steady_history.csv", "history.csv", "cp_harmonics.csv",
+                                          "surface.csv"};
+  expect_same_results(ref, dir, files);
+  expect_finished_run_restarts_the_same(kUnsteady, sets, ref, path("done"), files);
 }
 
 TEST_F(Restart, DivergenceStopsWithCode3AndKeepsTheLastGoodCheckpoint) {
