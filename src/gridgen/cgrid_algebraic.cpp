@@ -186,14 +186,17 @@ NodeArray2 algebraic_grid(const Layout& l, const Boundaries& b, const SqrtMap& m
   double ref = b.radius;  // the exit lines are R long
   for (int i = 1; i < l.ni; ++i) ref = std::min(ref, sample_line(lines[i], map).arc.back());
 
-  // Blunt base: the wall and cut within `window` nodes of each half of the base.
+  // Blunt base: the wall and cut within `window` nodes of each half of the base (fewer where the
+  // cut is shorter than that).
   constexpr int window = 16;
+  auto inner_nodes = [&](int lo, int hi) {
+    return std::vector<Point2>(b.inner.begin() + std::max(lo, 0),
+                               b.inner.begin() + std::min(hi, l.ni) + 1);
+  };
   std::vector<Point2> near_lo, near_up;
   if (l.base_half > 0) {
-    for (int i = l.te_lower() - window - 4; i <= l.te_lower() + l.base_half + window + 4; ++i)
-      near_lo.push_back(b.inner[i]);
-    for (int i = l.te_upper() - l.base_half - window - 4; i <= l.te_upper() + window + 4; ++i)
-      near_up.push_back(b.inner[i]);
+    near_lo = inner_nodes(l.te_lower() - window - 4, l.te_lower() + l.base_half + window + 4);
+    near_up = inner_nodes(l.te_upper() - l.base_half - window - 4, l.te_upper() + window + 4);
   }
   for (int i = 1; i < l.ni; ++i) {
     SampledLine sl = sample_line(lines[i], map);
