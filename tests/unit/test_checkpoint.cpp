@@ -104,7 +104,8 @@ class CheckpointFile : public sg::testing::ScratchDirTest {
 };
 
 bool same(const std::vector<real>& a, const std::vector<real>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(real)) == 0;
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(real)) == 0);
 }
 bool same(const Field& a, const Field& b) {
   for (int q = 0; q < NVAR; ++q)
