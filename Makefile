@@ -62,11 +62,12 @@ validate: build
 bench: build
 	./$(BUILD)/stillgrid bench --json results/bench.json
 
-# Every target with -fsanitize=address,undefined (gcc); the unit tests run under both sanitizers.
+# Every target with -fsanitize=address,undefined (gcc); the suite of `make check` runs under both
+# sanitizers (the tests that start the executable start the instrumented one).
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Release -DSTILLGRID_SANITIZE=ON > /dev/null
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest -L unit --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && $(SANITIZER_ENV) ctest -LE validation --output-on-failure -j $(JOBS)
 
 deps-fuzz: deps
 	$(call install_missing,$(FUZZ_PACKAGES))
