@@ -10,6 +10,7 @@
 #include <csignal>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
@@ -158,26 +159,45 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
   return r;
 }
 
+// The structure of an aeroelastic case and its coupling to the wall: made before the steady
+// stage, so that bad modal data is reported before any flow is computed.
+struct Aeroelastic {
+  AeroelasticSetup setup;
+  coupling::ModalWall wall;
+};
+
+std::unique_ptr<Aeroelastic> make_coupling(const CaseConfig& c, const Grid& grid,
+                                           const Level& fine) {
+  AeroelasticSetup ae = make_aeroelastic(c);
+  structure::TpsOptions tps;
+  tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
+  try {
+    coupling::ModalWall wall(ae.model, grid, fine, ae.scales, ae.start, tps);
+    return std::make_unique<Aeroelastic>(Aeroelastic{std::move(ae), std::move(wall)});
+  } catch (const InputError& e) {
+    input_error(
+        "{}: aeroelastic.modes = {} (the spline's source points are its nodes, in the order of "
+        "nodes.csv): {}",
+        c.file, c.aeroelastic.modes, e.what());
+  }
+}
+
 // The unsteady stage, from the steady flow or from `resume`; `save` writes a checkpoint. Returns
-// 0, or 128 + the signal that stopped it.
+// 0, or 128 + the signal that stopped it. `coupled` is the structure of an aeroelastic case.
 int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
-                 const ReferenceValues& ref, Multigrid& mg, const std::string& out, bool quiet,
-                 const UnsteadyState* resume,
+                 const ReferenceValues& ref, Multigrid& mg, Aeroelastic* coupled,
+                 const std::string& out, bool quiet, const UnsteadyState* resume,
                  const std::function<void(const UnsteadySolver&)>& save, nlohmann::json& s) {
   const PrescribedMotion motion = make_motion(c, fp);
   UnsteadyParams up = c.time.params;
   // An aeroelastic case: the modal structure moves the wall; the time step and the number of
   // steps follow from the flutter parameters.
-  const bool aero = c.aeroelastic.enabled;
-  std::optional<AeroelasticSetup> ae;
-  std::optional<coupling::ModalWall> wall;
+  const bool aero = coupled != nullptr;
+  const AeroelasticSetup* ae = aero ? &coupled->setup : nullptr;
+  coupling::ModalWall* wall = aero ? &coupled->wall : nullptr;
   if (aero) {
-    ae = make_aeroelastic(c);
     up.dt = ae->dt();
     up.max_steps = ae->steps;
-    structure::TpsOptions tps;
-    tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
-    wall.emplace(ae->model, grid, mg.fine(), ae->scales, ae->start, tps);
   }
   UnsteadySolver solver = aero ? UnsteadySolver(mg, grid, fp, ref, *wall, up)
                                : UnsteadySolver(mg, grid, fp, ref, motion, up);
@@ -363,6 +383,9 @@ int run_case(const RunOptions& o) {
         c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
         par::threads());
 
+  // Before a restart touches the directory, and before any flow is computed.
+  const std::unique_ptr<Aeroelastic> coupled =
+      c.aeroelastic.enabled ? make_coupling(c, grid, mg.fine()) : nullptr;
   const std::string settings = restart_settings(c);
   const std::uint64_t grid_hash = grid_fingerprint(grid);
   std::string saved;  // what the last checkpoint holds ("cycle 40", "step 7")
@@ -476,7 +499,8 @@ int run_case(const RunOptions& o) {
   if (code != 3 && !stopped && c.time.enabled) {
     try {
       code = run_unsteady(
-          c, grid, fp, ref, mg, out, o.quiet, ck && ck->unsteady ? &ck->state : nullptr,
+          c, grid, fp, ref, mg, coupled.get(), out, o.quiet,
+          ck && ck->unsteady ? &ck->state : nullptr,
           [&](const UnsteadySolver& us) { save(res, &us); }, s);
       if (code > 128) stopped = code - 128;
     } catch (const DivergenceError& e) {

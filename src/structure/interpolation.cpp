@@ -33,7 +33,19 @@ Eigen::MatrixXd tps_transfer_matrix(const std::vector<Vec3>& sources,
   std::vector<Eigen::Vector2d> xs(ns);
   for (int j = 0; j < ns; ++j) xs[j] = plane(sources[j]);
   for (int i = 0; i < ns; ++i) {
-    for (int j = 0; j < ns; ++j) A(i, j) = tps_kernel((xs[i] - xs[j]).norm());
+    for (int j = 0; j < ns; ++j) {
+      const double r = (xs[i] - xs[j]).norm();
+      // Two sources at one place make A singular: without smoothing the spline would split their
+      // weight arbitrarily, and differing displacements there (the two skins of a wing box) would
+      // give an arbitrary blend of the two.
+      if (j > i && r <= 1e-10 && opt.regularisation == 0)
+        input_error(
+            "thin-plate spline: source points {} and {} (counted from 1) lie at the same place "
+            "in the plane of axes {},{} ({}, {}); the spline needs one point per place (keep one, "
+            "e.g. the mid-surface node of a two-skin model)",
+            i + 1, j + 1, a, b, sources[i][a], sources[i][b]);
+      A(i, j) = tps_kernel(r);
+    }
     A(i, i) += opt.regularisation;
     A(i, ns) = A(ns, i) = 1;
     A(i, ns + 1) = A(ns + 1, i) = xs[i].x();

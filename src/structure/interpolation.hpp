@@ -31,7 +31,8 @@ inline double tps_kernel(double r) {
 // so that u_t = H u_s for each displacement component. Exact for linear fields for any λ;
 // exact at the sources for λ = 0. Coordinates are centred and scaled by the source extent
 // (the spline is invariant under this: the r² ln s term is absorbed by Σ w_j = 0, Σ w_j x_j = 0).
-// Throws sg::InputError if fewer than 3 sources or all sources are collinear in the plane.
+// Throws sg::InputError if fewer than 3 sources, all sources are collinear in the plane, or (for
+// λ = 0) two sources lie at the same place in it.
 Eigen::MatrixXd tps_transfer_matrix(const std::vector<Vec3>& sources,
                                     const std::vector<Vec3>& targets, const TpsOptions& opt = {});
 

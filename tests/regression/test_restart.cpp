@@ -2,7 +2,8 @@
 // arbitrary moment and restarted from its last checkpoint ends bit-identical to the run that was
 // not interrupted (history rows and summary numbers, steady and unsteady); SIGTERM and SIGINT stop
 // cleanly with a checkpoint, summary.json and the command that resumes; a diverging case stops
-// with exit code 3 naming the cell; bad restarts are refused with one line.
+// with exit code 3 naming the cell; bad restarts are refused with one line, and bad modal data
+// ends an aeroelastic run before any flow is computed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -393,4 +394,37 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
   ASSERT_EQ(run(agard, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
   expect_same_results(ref, dir, {"steady_history.csv", "history.csv"});
+}
+
+TEST_F(Restart, BadModalDataStopsTheRunBeforeAnyFlowIsComputed) {
+  // A two-skin model: node 10 lies above node 5, at the same planform point, so the spline from
+  // the nodes to the wall is singular. That, and a missing directory, are reported at once.
+  const std::string modes = path("skins");
+  fs::create_directories(modes);
+  std::string nodes = "node,x_m,y_m,z_m\n", mode =
+                                                "# natural frequency = 10 Hz; generalized "
+                                                "mass = 1; damping = 0\nnode,ux,uy,uz\n";
+  for (int n = 0; n < 10; ++n) {
+    const int i = n < 9 ? n % 3 : 1, j = n < 9 ? n / 3 : 1;
+    nodes += fmt::format("{},{},{},{}\n", n + 1, 0.3 * i + 0.2 * j, 0.38 * j, n < 9 ? 0 : 0.01);
+    mode += fmt::format("{},0,0,{}\n", n + 1, 0.1 * j * j);
+  }
+  std::ofstream(modes + "/nodes.csv") << nodes;
+  std::ofstream(modes + "/mode1.csv") << mode;
+  const std::string agard = std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445";
+  for (const auto& [dir, expected] :
+       {std::pair{modes, std::string("source points 5 and 10 (counted from 1) lie at the same "
+                                     "place in the plane of axes 0,2")},
+        std::pair{path("none"), std::string("modal directory not found")}}) {
+    const std::string out = path("out"), log = path("bad.log");
+    fs::remove_all(out);
+    ASSERT_EQ(
+        run(agard, {"aeroelastic.modes=" + dir, "aeroelastic.n_modes=1"}, {"-q", "-o", out}, log),
+        1);
+    const std::string msg = slurp(log);
+    std::printf("%s", msg.c_str());
+    EXPECT_NE(msg.find(expected), std::string::npos) << msg;
+    EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+    EXPECT_TRUE(fs::is_empty(out)) << "files were written before the error";
+  }
 }

@@ -119,6 +119,19 @@ TEST(StructureTps, Errors) {
   EXPECT_THROW(tps_transfer_matrix(scatter(10, 1, 0), line, {{0, 1}, -1}), InputError);
   // Coplanar points in the wrong plane (x, z): collinear there.
   EXPECT_THROW(tps_transfer_matrix(scatter(10, 1, 0), line, {{0, 2}, 0}), InputError);
+  // Two skins: point 7 again, 0.1 above the plane; the smoothing spline takes them.
+  std::vector<Vec3> skins = scatter(10, 1, 0);
+  skins.push_back(skins[6] + Vec3{0, 0, 0.1});
+  try {
+    tps_transfer_matrix(skins, line);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("source points 7 and 11 (counted from 1) lie at the same "
+                                         "place in the plane of axes 0,1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(tps_transfer_matrix(skins, line, {{0, 1}, 1e-6}));
 }
 
 }  // namespace
