@@ -19,3 +19,6 @@ target_link_libraries(fuzz_plot3d PRIVATE sg_gridio)
 
 sg_fuzz(fuzz_cgns)
 target_link_libraries(fuzz_cgns PRIVATE sg_gridio)
+
+sg_fuzz(fuzz_modal)
+target_link_libraries(fuzz_modal PRIVATE sg_structure)
