@@ -24,8 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path& scratch_dir() {
-  static const fs::path dir =
-      fs::temp_directory_path() / fmt::format("sg_fuzz_modal_{}", getpid());
+  static const fs::path dir = fs::temp_directory_path() / fmt::format("sg_fuzz_modal_{}", getpid());
   return dir;
 }
 

@@ -16,8 +16,8 @@ double ns_per_instruction(Op op) {
     a[0] = op(a[0]), a[1] = op(a[1]), a[2] = op(a[2]), a[3] = op(a[3]);
     a[4] = op(a[4]), a[5] = op(a[5]), a[6] = op(a[6]), a[7] = op(a[7]);
   }
-  const double s = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
-                       .count();
+  const double s =
+      std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
   double sum = 0;
   for (auto& v : a) sum += _mm512_reduce_add_pd(v);
   std::fprintf(stderr, "(checksum %g)\n", sum);

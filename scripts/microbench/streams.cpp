@@ -20,8 +20,8 @@ int main() {
 #pragma omp simd reduction(+ : s)
           for (int i = 0; i < 64; ++i) s += p[i];
         }
-      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-                                .count());
+      best = std::min(best,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     std::printf("%2d streams: %5.1f GB/s (checksum %g)\n", arrays, arrays * n * 8 / best / 1e9, s);
   }
