@@ -52,9 +52,8 @@ ModalWall::ModalWall(const structure::ModalModel& model, const Grid& base, const
     for (int m = 0; m < n; ++m) phi[m] = (1 / scales.length) * at_nodes.modes[m].shape[i];
   }
   // Shapes at the wall face centres of the mean wall, for the generalised forces.
-  const std::vector<SurfacePoint> faces = wall_surface(fine, FlowParams{});
   std::vector<Vec3> centres_m;
-  for (const auto& f : faces) centres_m.push_back(scales.length * f.x);
+  for (const Vec3& x : wall_face_centres(fine)) centres_m.push_back(scales.length * x);
   const structure::ModalModel at_faces = structure::interpolate_modes(model, centres_m, tps);
   phi_faces_.resize(n);
   for (int m = 0; m < n; ++m) phi_faces_[m] = at_faces.modes[m].shape;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.hpp"
+
 namespace sg {
 
 namespace {
@@ -67,6 +69,16 @@ std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
     pts.push_back({x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf), name});
   });
   return pts;
+}
+
+std::vector<Vec3> wall_face_centres(const Level& lv) {
+  std::vector<Vec3> x;
+  for (const auto& bf : lv.boundaries)
+    if (bf.type == BcType::Wall) {
+      SG_ASSERT(bf.centre.size() == std::size_t(bf.view.nl) * bf.view.nm);
+      x.insert(x.end(), bf.centre.begin(), bf.centre.end());
+    }
+  return x;
 }
 
 }  // namespace sg

@@ -34,6 +34,8 @@ struct SurfacePoint {
   std::string patch;
 };
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp);
+// The centres of the wall faces alone, in the same order (no flow state needed).
+std::vector<Vec3> wall_face_centres(const Level& lv);
 
 // Cp = (p − p∞)/(½ ρ∞ |q∞|²).
 inline real pressure_coefficient(real p, const Primitive& inf) {
