@@ -291,6 +291,10 @@ void UnsteadySolver::restore_state(const UnsteadyState& s) {
   sum_re_ = s.sum_re;
   sum_im_ = s.sum_im;
   started_ = s.step > 0 || !s.harmonics.points.empty();
+  // A transpiration wall lives in the boundary arrays, not in the state: set it as step n left it
+  // (a moving grid's wall is in the nodes restored above). The next step sets it anew; a run
+  // restarted at its end takes no step and reports this wall.
+  if (up_.method == WallMethod::Transpiration && n_ > 0) move_wall(n_ * dt_, true);
 }
 
 }  // namespace sg

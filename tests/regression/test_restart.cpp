@@ -394,6 +394,8 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
   ASSERT_EQ(run(agard, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
   expect_same_results(ref, dir, {"steady_history.csv", "history.csv"});
+  expect_finished_run_restarts_the_same(agard, sets, ref, path("done"),
+                                        {"steady_history.csv", "history.csv", "surface.csv"});
 }
 
 TEST_F(Restart, BadModalDataStopsTheRunBeforeAnyFlowIsComputed) {
