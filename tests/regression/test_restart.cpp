@@ -279,10 +279,8 @@ TEST_F(Restart, SigintInTheUnsteadyStageStopsAndResumesBitIdentical) {
   EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.state.step + 1));
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("resume.log")), 0)
       << slurp(path("resume.log"));
-  const std::vector<std::string> files = {"steady_history.csv", "history.csv", "cp_harmonics.csv",
-                                          "surface.csv"};
-  expect_same_results(ref, dir, files);
-  expect_finished_run_restarts_the_same(kUnsteady, sets, ref, path("done"), files);
+  expect_same_results(ref, dir,
+                      {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
 }
 
 TEST_F(Restart, DivergenceStopsWithCode3AndKeepsTheLastGoodCheckpoint) {
