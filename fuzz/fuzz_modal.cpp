@@ -6,6 +6,7 @@
 // input must end in sg::InputError; anything else aborts (a finding).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
