@@ -19,9 +19,9 @@ add_compile_options(-fno-math-errno -ffp-contract=off)
 # for a binary that must run on other machines.
 option(STILLGRID_NATIVE "Compile the flow solver for the build machine's instruction set" ON)
 
-# Reference data (AGARD 445.6 etc.) is read from here by tests; never copied into the repo.
-set(STILLGRID_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH
-    "Directory with the shared reference data")
+# The data the cases and tests read (AGARD 445.6 modes, section ordinates, flutter tables) is
+# carried by the repository (data/README.md gives its sources); "@data/..." in a case names it.
+set(STILLGRID_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -72,7 +72,7 @@ endfunction()
 sg_layer(sg_core DIRS core par DEPS fmt::fmt OpenMP::OpenMP_CXX)
 target_compile_definitions(sg_core PUBLIC
   STILLGRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  STILLGRID_REFERENCE_DIR="${STILLGRID_REFERENCE_DIR}")
+  STILLGRID_DATA_DIR="${STILLGRID_DATA_DIR}")
 sg_layer(sg_mesh DIRS mesh DEPS sg_core)
 sg_layer(sg_gridgen DIRS gridgen DEPS sg_mesh)
 sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})

@@ -26,7 +26,7 @@ double naca4_poly_slope(double x) {
 
 // NACA 65A004 half-thickness in fractions of the chord at 26 stations, AGARD-R-765 (Yates,
 // AGARD 445.6 wing, "weakened model 3" section) as transcribed in SDPMflut and in the ZONA deck of
-// pyNastran (copied to shared/reference/naca65a004_ordinates.csv). The two transcriptions differ
+// pyNastran (copied to data/naca65a004_ordinates.csv). The two transcriptions differ
 // only at 25 % (0.01788 vs 0.01789) and at the trailing edge, where AGARD-R-765 lists 0.00009
 // (a 0.018 %c thick edge) and ZONA 0. We close the edge (y = 0 at x = 1): a 0.00018 chord base
 // could not be resolved by any practical C grid and changes no aerodynamic quantity of interest.

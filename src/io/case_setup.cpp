@@ -157,9 +157,9 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
     model = structure::agard445_modal_model(spec, nodes);
   } else {
     std::string dir = a.modes;
-    const std::string tag = "@reference/";
+    const std::string tag = "@data/";
     if (dir.rfind(tag, 0) == 0)
-      dir = std::string(STILLGRID_REFERENCE_DIR) + "/" + dir.substr(tag.size());
+      dir = std::string(STILLGRID_DATA_DIR) + "/" + dir.substr(tag.size());
     else if (!std::filesystem::path(dir).is_absolute())
       dir = (std::filesystem::path(c.file).parent_path() / dir).string();
     model = structure::read_modal(dir);

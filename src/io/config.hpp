@@ -87,8 +87,8 @@ struct MotionConfig {
 // give the free stream in SI units: U∞ = V_f b_s ω_α √μ, ρ∞ = (ρμ)/μ, a∞ = U∞/M.
 struct AeroelasticConfig {
   bool enabled = false;
-  std::string modes = "plate";       // modal directory (docs/structure.md; "@reference/..." is the
-                                     // shared reference data), or "plate": the built-in plate model
+  std::string modes = "plate";       // modal directory (docs/structure.md; "@data/..." is the
+                                     // repository's data/), or "plate": the built-in plate model
   std::array<int, 3> axes{0, 2, 1};  // solver axis d = file axis axes[d] (file: x, span, normal)
   int n_modes = 4;                   // the first n modes of the data
   double mass_ratio = 225.82;        // μ

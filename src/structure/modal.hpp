@@ -1,6 +1,6 @@
 // Modal data of a structure: natural frequencies, generalised masses, damping ratios and mode
 // shapes at the structural nodes, with the on-disk format of docs/structure.md §1 (a directory with
-// nodes.csv and mode1.csv, mode2.csv, ...; the format of shared/reference/agard445_modes).
+// nodes.csv and mode1.csv, mode2.csv, ...; the format of data/agard445_modes).
 #pragma once
 #include <array>
 #include <filesystem>

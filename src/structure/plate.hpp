@@ -28,7 +28,7 @@ struct PlateMaterial {
 // Isotropic material as a PlateMaterial (G = E / 2(1 + ν)).
 PlateMaterial isotropic_material(double E, double nu, double rho);
 
-// AGARD 445.6 weakened model 3 (shared/reference/agard445_structure.csv): E1 = 3.151e9,
+// AGARD 445.6 weakened model 3 (data/agard445_structure.csv): E1 = 3.151e9,
 // E2 = 0.4162e9, G12 = G13 = G23 = 0.4392e9 Pa, ν12 = 0.31, ρ = 381.98 kg/m³; grain along the
 // swept quarter-chord line (45°, i.e. the direction (1, 1)/√2 in x streamwise, y spanwise).
 PlateMaterial agard445_weakened_material();

@@ -58,18 +58,12 @@ std::vector<real> three_steps(WallMethod method) {
   return xi;
 }
 
-bool have_reference() {
-  return std::filesystem::exists(std::string(STILLGRID_REFERENCE_DIR) +
-                                 "/agard445_modes/mode1.csv");
-}
-
 }  // namespace
 
 // Stored from this test (2026-12-15, the grid with the tip closed within the semispan, CFL 5): the
 // two methods agree on ξ₁ to 0.11 %. One test for both methods, so the steady start is computed
 // once.
 TEST(Agard445, ThreeCoupledStepsOfBothMethods) {
-  if (!have_reference()) GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
   const real tr[4] = {4.6411133433e-05, -4.4942675421e-07, -1.9506906678e-07, 4.0767073723e-08};
   const real mg[4] = {4.6461708234e-05, -5.6577658905e-07, -1.6018825664e-07, 4.5694123202e-08};
   for (auto [method, stored] :

@@ -261,16 +261,14 @@ TEST(Config, AeroelasticModalDataErrors) {
   const CaseConfig missing =
       parse_case(base + "[aeroelastic]\nmodes = \"/nonexistent/modes\"\n", "case.toml");
   EXPECT_TRUE(contains(error_of([&] { make_aeroelastic(missing); }), "/nonexistent/modes"));
-  if (!fs::exists(std::string(STILLGRID_REFERENCE_DIR) + "/agard445_modes/mode1.csv"))
-    GTEST_SKIP() << "no reference modes in " << STILLGRID_REFERENCE_DIR;
   const CaseConfig many = parse_case(
-      base + "[aeroelastic]\nmodes = \"@reference/agard445_modes\"\nn_modes = 6\n", "case.toml");
+      base + "[aeroelastic]\nmodes = \"@data/agard445_modes\"\nn_modes = 6\n", "case.toml");
   EXPECT_EQ(error_of([&] { make_aeroelastic(many); }),
-            "aeroelastic.n_modes = 6: the modal data @reference/agard445_modes has only 4 modes");
+            "aeroelastic.n_modes = 6: the modal data @data/agard445_modes has only 4 modes");
   // The flutter parameters give the free stream: U∞ = V_f b_s ω_α √μ, ρ∞ = ρμ/μ, a∞ = U∞/M.
   const CaseConfig ok =
       parse_case(base +
-                     "[flow]\nmach = 0.96\n[aeroelastic]\nmodes = \"@reference/agard445_modes\"\n"
+                     "[flow]\nmach = 0.96\n[aeroelastic]\nmodes = \"@data/agard445_modes\"\n"
                      "vf = 0.3095\nmass_ratio = 225.82\n",
                  "case.toml");
   const AeroelasticSetup ae = make_aeroelastic(ok);

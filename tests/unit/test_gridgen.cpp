@@ -137,9 +137,9 @@ TEST(NacaSection, CamberAndSurface) {
 }
 
 TEST(NacaSection, Naca65A004MatchesReferenceOrdinates) {
-  const std::string path = std::string(STILLGRID_REFERENCE_DIR) + "/naca65a004_ordinates.csv";
+  const std::string path = std::string(STILLGRID_DATA_DIR) + "/naca65a004_ordinates.csv";
   std::ifstream in(path);
-  if (!in) GTEST_SKIP() << "reference ordinates not found: " << path;
+  ASSERT_TRUE(in) << "cannot open " << path;
   std::string line;
   int rows = 0;
   bool header = true;

@@ -18,7 +18,7 @@ using namespace sg;
 using namespace sg::structure;
 namespace fs = std::filesystem;
 
-const fs::path kRefModes = fs::path(STILLGRID_REFERENCE_DIR) / "agard445_modes";
+const fs::path kRefModes = fs::path(STILLGRID_DATA_DIR) / "agard445_modes";
 
 std::string tmp_prefix() {
   return "sg_structure_modal_" + std::to_string(::getpid()) + "_";
@@ -76,7 +76,6 @@ void expect_error(const fs::path& dir, const std::string& part) {
 }
 
 TEST(StructureModal, ReadsReferenceAgardFilesAsIs) {
-  if (!fs::exists(kRefModes)) GTEST_SKIP() << "reference data missing: " << kRefModes;
   const ModalModel m = read_modal(kRefModes);
   ASSERT_EQ(m.nodes.size(), 121u);
   ASSERT_EQ(m.modes.size(), 4u);

@@ -138,9 +138,7 @@ TEST(StructurePlate, RotatingMeshAndGrainTogetherChangesNothing) {
 // AeroFoam shapes, uz at the 121 structural nodes).
 TEST(StructurePlate, Agard445AgainstReferenceModes) {
   const std::filesystem::path dir =
-      std::filesystem::path(STILLGRID_REFERENCE_DIR) / "agard445_modes";
-  if (!std::filesystem::exists(dir / "mode4.csv"))
-    GTEST_SKIP() << "reference data missing: " << dir;
+      std::filesystem::path(STILLGRID_DATA_DIR) / "agard445_modes";
   const ModalModel ref = read_modal(dir);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -169,7 +167,7 @@ TEST(StructurePlate, Agard445AgainstReferenceModes) {
     EXPECT_LT(std::abs(pc.freq_hz[k] / f - 1), 0.01) << "mode " << k + 1;
     // Frequencies: bending modes 1 and 3 meet the 3 % target. The torsion modes 2 and 4 come out
     // 4–5 % high with the given orthotropic data; the 3D solid model these data belong to gives
-    // 40.3 and 97.7 Hz (+5.6 %, +6.7 %, shared/reference/README.md), so 6 % is the honest bound.
+    // 40.3 and 97.7 Hz (+5.6 %, +6.7 %, data/README.md), so 6 % is the honest bound.
     const double tol = (k == 0 || k == 2) ? 0.03 : 0.06;
     EXPECT_LT(std::abs(f / fr - 1), tol) << "mode " << k + 1;
   }
