@@ -1,6 +1,6 @@
 # Test registry: sg_test(<label> <file in tests/<label>/> <layers it links>)
 sg_test(unit test_topology.cpp sg_mesh)
-sg_test(unit test_flux.cpp sg_solver)
+sg_test(unit test_flux.cpp sg_solver Eigen3::Eigen)
 sg_test(unit test_operator.cpp sg_solver)
 sg_test(unit test_plot3d.cpp sg_gridio)
 sg_test(unit test_multigrid.cpp sg_solver)
