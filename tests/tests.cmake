@@ -29,3 +29,6 @@ target_compile_definitions(test_flutter PRIVATE STILLGRID_EXE="$<TARGET_FILE:sti
 add_dependencies(test_flutter stillgrid)
 sg_test(regression test_agard445.cpp sg_io)
 sg_test(verification test_spatial_order.cpp sg_solver)
+sg_test(unit test_cli.cpp sg_core)
+target_compile_definitions(test_cli PRIVATE STILLGRID_EXE="$<TARGET_FILE:stillgrid>")
+add_dependencies(test_cli stillgrid)

@@ -33,7 +33,13 @@ int main(int argc, char** argv) {
   sg::app::FlutterOptions fo;
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints the message (or the help) and returns its own code per kind of error (106 for
+    // a missing argument, 109 for an unknown option ...); a bad command line is bad input: 1.
+    return app.exit(e) == 0 ? 0 : 1;
+  }
   try {
     if (*run) return sg::app::run_case(ro);
     if (*flutter) return sg::app::run_flutter(fo);
