@@ -160,7 +160,10 @@ TEST(Transpiration, RotationAgainstExactRotation) {
   // axes), so only the wall condition differs. Measured (docs/validation.md): the C_L error is
   // first order in Δα — the first-order Taylor expansion drops (d·∇)q, which grows with the
   // thickness — about 5 % of the lift increment for NACA 0012 and under 1 % for NACA 0004 on this
-  // grid. These bounds guard that behaviour; the observed order is printed.
+  // grid. These bounds guard that behaviour, and the observed order of the C_L error in Δα,
+  // 1 + log2(e(1°)/e(0.5°)), is held to kWallOrder ± kWallOrderBand (1.10 measured): a
+  // second-order wall condition sets kWallOrder = 2.
+  constexpr real kWallOrder = 1, kWallOrderBand = 0.25;
   auto relative_error = [](const std::string& airfoil, real deg) {
     gridgen::CGridSpec spec = small_cgrid();
     spec.airfoil = airfoil;
@@ -184,6 +187,7 @@ TEST(Transpiration, RotationAgainstExactRotation) {
   std::printf(
       "relative C_L error: 0012 %.4f (0.5 deg) %.4f (1 deg), 0004 %.4f (1 deg); order %.2f\n", e05,
       e1, thin, 1 + std::log2(e1 / e05));
+  EXPECT_NEAR(1 + std::log2(e1 / e05), kWallOrder, kWallOrderBand);
   EXPECT_LT(std::abs(e05), 0.08);
   EXPECT_LT(std::abs(e1), 0.08);
   EXPECT_LT(std::abs(thin), 0.015);
