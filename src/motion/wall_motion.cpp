@@ -63,6 +63,24 @@ void deform_block(const Grid& base, int ib, const SurfaceMotion& m, Block& out) 
   }
 }
 
+// A symmetry plane stays a plane: deformed nodes on a Symmetry patch of block ib lose the part of
+// their displacement normal to it (a mode with a spanwise component, e.g. the AGARD 445.6 set,
+// would otherwise move the root plane and sweep volume through the symmetry condition).
+void keep_in_symmetry_planes(const Grid& base, int ib, Block& out) {
+  const Block& b = base.blocks[ib];
+  for (const auto& p : base.patches) {
+    if (p.block != ib || p.type != BcType::Symmetry) continue;
+    const Vec3 S = face_area(b, side_dir(p.range.side(b)), p.range.begin);
+    const Vec3 nh = (1 / norm(S)) * S;
+    for (int k = p.range.begin.k; k <= p.range.end.k; ++k)
+      for (int j = p.range.begin.j; j <= p.range.end.j; ++j)
+        for (int i = p.range.begin.i; i <= p.range.end.i; ++i) {
+          const real dn = dot(out.node(i, j, k) - b.node(i, j, k), nh);
+          if (dn != 0) out.node(i, j, k) -= dn * nh;  // untouched (same bits) when in plane
+        }
+  }
+}
+
 }  // namespace
 
 Grid moved_grid(const Grid& base, const SurfaceMotion& m) {
@@ -74,6 +92,7 @@ Grid moved_grid(const Grid& base, const SurfaceMotion& m) {
         b.nodes[n] = m.position(base.blocks[ib].nodes[n]);
     } else {
       deform_block(base, int(ib), m, b);
+      keep_in_symmetry_planes(base, int(ib), b);
     }
   }
   return g;

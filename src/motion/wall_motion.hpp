@@ -13,7 +13,8 @@ namespace sg {
 // wall is blended into the volume along the j lines that start on a jmin wall or cut:
 // x = x0 + w(s) d_foot, w(s) = 1 − 3s² + 2s³ of the arc-length fraction s along the line, so the
 // far field stays fixed; feet on a cut take the displacement of the nearest wall foot along i,
-// faded out the same way towards the end of the cut (both sides of a cut move alike).
+// faded out the same way towards the end of the cut (both sides of a cut move alike); nodes on a
+// symmetry plane keep only their displacement within it.
 Grid moved_grid(const Grid& base, const SurfaceMotion& m);
 inline Grid moved_grid(const Grid& base, const PrescribedMotion& m, real t) {
   return moved_grid(base, motion_at(m, t));
