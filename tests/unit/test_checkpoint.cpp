@@ -2,9 +2,10 @@
 // for a missing, foreign, truncated, damaged, other-version or mismatched checkpoint.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <random>
 
 #include "../support/grids.hpp"
 #include "../support/scratch.hpp"
@@ -17,83 +18,115 @@ using sg::testing::error_of;
 
 namespace {
 
+// Exactly representable values from a counter (no <random> distribution: the stored fixture must
+// come out the same with any standard library).
+class Values {
+ public:
+  real next() {
+    ++n_;
+    return real((n_ * 37) % 101 - 50) / 16 + std::ldexp(real(n_), -30);
+  }
+  std::vector<real> reals(std::size_t n) {
+    std::vector<real> v(n);
+    for (real& x : v) x = next();
+    return v;
+  }
+  Field field(std::size_t n) {
+    Field f;
+    for (auto& a : f.c) a = reals(n);
+    return f;
+  }
+  Vec3 vec() { return {next(), next(), next()}; }
+  Forces forces() {
+    Forces f;
+    f.force = vec();
+    f.moment = vec();
+    f.CL = next(), f.CD = next(), f.CY = next(), f.CM = next();
+    return f;
+  }
+
+ private:
+  long n_ = 0;
+};
+
+// A checkpoint with every field set (none at its default), for blocks of `cells` whose arrays
+// hold `size` values each (a level's layout, or any for a file that is only read back).
+Checkpoint sample(const std::vector<Index3>& cells, const std::vector<std::size_t>& size,
+                  bool unsteady) {
+  Values u;
+  Checkpoint ck;
+  ck.settings = "flow.mach = 0.8\ngrid.ni = 64\n";
+  ck.grid_hash = 0x0123456789abcdefull;
+  for (std::size_t ib = 0; ib < cells.size(); ++ib) {
+    ck.cells.push_back(cells[ib]);
+    ck.W.push_back(u.field(size[ib]));
+  }
+  ck.circulation = u.next();
+  for (int n = 1; n <= 5; ++n)
+    ck.steady.history.push_back({n, u.next(), u.next(), u.forces(), u.next()});
+  ck.steady.cycles = 5;
+  ck.steady.drop = u.next();
+  ck.steady.seconds = u.next();
+  ck.steady.first_residual = u.next();
+  ck.steady.converged = true;
+  ck.unsteady = unsteady;
+  if (!unsteady) return ck;
+  UnsteadyState& s = ck.state;
+  s.step = 3;
+  for (std::size_t ib = 0; ib < cells.size(); ++ib) {
+    const std::size_t n = size[ib];
+    s.Wn.push_back(u.field(n));
+    s.Wnm1.push_back(u.field(n));
+    s.Vn.push_back(u.reals(n));
+    s.Vnm1.push_back(u.reals(n));
+    s.dV.push_back({u.reals(n + 1), u.reals(n + 2), u.reals(1)});
+    const Index3 c = cells[ib];
+    std::vector<Vec3> nodes(std::size_t(c.i + 1) * (c.j + 1) * (c.k + 1));
+    for (Vec3& x : nodes) x = u.vec();
+    s.nodes.push_back(nodes);
+  }
+  for (int n = 1; n <= 3; ++n) {
+    StepRecord r;
+    r.step = n;
+    r.time = u.next(), r.alpha_deg = u.next(), r.plunge = u.next();
+    r.forces = u.forces();
+    r.inner = 10 + n;
+    r.inner_drop = u.next();
+    r.seconds = u.next();
+    r.structure = u.reals(n + 1);
+    s.steps.push_back(r);
+  }
+  s.periods = 1;
+  s.periodic = true;
+  for (int p = 0; p < 4; ++p)
+    s.harmonics.points.push_back({u.vec(), u.vec(), u.next(), p % 2 ? "airfoil" : "flap"});
+  s.harmonics.mean = u.reals(4);
+  s.harmonics.re = u.reals(4);
+  s.harmonics.im = u.reals(4);
+  s.sum_mean = u.reals(4);
+  s.sum_re = u.reals(4);
+  s.sum_im = u.reals(4);
+  s.structure = u.reals(9);  // CoupledStructure::save(): the version-2 field
+  return ck;
+}
+
+Checkpoint sample(const Level& fine, bool unsteady) {
+  std::vector<Index3> cells;
+  std::vector<std::size_t> size;
+  for (const auto& b : fine.blocks) {
+    cells.push_back(b.lay().n);
+    size.push_back(b.W.c[0].size());
+  }
+  return sample(cells, size, unsteady);
+}
+
+// The stored fixture: two small blocks, unsteady, every field set.
+Checkpoint fixture_sample() {
+  return sample({{2, 2, 1}, {1, 2, 1}}, {4, 3}, true);
+}
+
 class CheckpointFile : public sg::testing::ScratchDirTest {
  protected:
-  // A checkpoint with every field set (random values), of the shape of `mg`'s fine level.
-  Checkpoint sample(const Level& fine, bool unsteady) {
-    std::mt19937 gen(7);
-    std::uniform_real_distribution<real> u(-2, 2);
-    auto reals = [&](std::size_t n) {
-      std::vector<real> v(n);
-      for (real& x : v) x = u(gen);
-      return v;
-    };
-    auto field = [&](std::size_t n) {
-      Field f;
-      for (auto& a : f.c) a = reals(n);
-      return f;
-    };
-    auto forces = [&] {
-      Forces f;
-      f.force = {u(gen), u(gen), u(gen)};
-      f.moment = {u(gen), u(gen), u(gen)};
-      f.CL = u(gen), f.CD = u(gen), f.CY = u(gen), f.CM = u(gen);
-      return f;
-    };
-    Checkpoint ck;
-    ck.settings = "flow.mach = 0.8\ngrid.ni = 64\n";
-    ck.grid_hash = 0x0123456789abcdefull;
-    for (const auto& b : fine.blocks) {
-      ck.cells.push_back(b.lay().n);
-      ck.W.push_back(field(b.W.c[0].size()));
-    }
-    ck.circulation = u(gen);
-    for (int n = 1; n <= 5; ++n)
-      ck.steady.history.push_back({n, u(gen), u(gen), forces(), 0.1 * n});
-    ck.steady.cycles = 5;
-    ck.steady.drop = u(gen);
-    ck.steady.seconds = 0.5;
-    ck.steady.first_residual = u(gen);
-    ck.steady.converged = true;
-    ck.unsteady = unsteady;
-    if (!unsteady) return ck;
-    UnsteadyState& s = ck.state;
-    s.step = 3;
-    for (const auto& b : fine.blocks) {
-      const std::size_t n = b.W.c[0].size();
-      s.Wn.push_back(field(n));
-      s.Wnm1.push_back(field(n));
-      s.Vn.push_back(reals(n));
-      s.Vnm1.push_back(reals(n));
-      s.dV.push_back({reals(n + 1), reals(n + 2), {}});
-      const Index3 c = b.lay().n;
-      std::vector<Vec3> nodes(std::size_t(c.i + 1) * (c.j + 1) * (c.k + 1));
-      for (Vec3& x : nodes) x = {u(gen), u(gen), u(gen)};
-      s.nodes.push_back(nodes);
-    }
-    for (int n = 1; n <= 3; ++n) {
-      StepRecord r;
-      r.step = n;
-      r.time = u(gen), r.alpha_deg = u(gen), r.plunge = u(gen);
-      r.forces = forces();
-      r.inner = 10 + n;
-      r.inner_drop = u(gen);
-      r.seconds = n;
-      r.structure = reals(n - 1);
-      s.steps.push_back(r);
-    }
-    s.periods = 1;
-    s.periodic = false;
-    for (int p = 0; p < 4; ++p)
-      s.harmonics.points.push_back({{u(gen), u(gen), 0}, {u(gen), u(gen), 0}, u(gen), "airfoil"});
-    s.harmonics.mean = reals(4);
-    s.harmonics.re = reals(4);
-    s.harmonics.im = reals(4);
-    s.sum_mean = reals(4);
-    s.sum_re = reals(4);
-    s.sum_im = reals(4);
-    return ck;
-  }
   std::string bytes(const std::string& p) {
     std::ifstream f(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(f), {}};
@@ -103,9 +136,16 @@ class CheckpointFile : public sg::testing::ScratchDirTest {
   }
 };
 
+bool same(real a, real b) {
+  return std::memcmp(&a, &b, sizeof(real)) == 0;
+}
 bool same(const std::vector<real>& a, const std::vector<real>& b) {
   return a.size() == b.size() &&
          (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(real)) == 0);
+}
+bool same(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0);
 }
 bool same(const Field& a, const Field& b) {
   for (int q = 0; q < NVAR; ++q)
@@ -114,6 +154,70 @@ bool same(const Field& a, const Field& b) {
 }
 bool same(const Forces& a, const Forces& b) {
   return std::memcmp(&a, &b, sizeof(Forces)) == 0;
+}
+
+// Every field of two checkpoints, bit for bit.
+void expect_same(const Checkpoint& r, const Checkpoint& ck) {
+  EXPECT_EQ(r.settings, ck.settings);
+  EXPECT_EQ(r.grid_hash, ck.grid_hash);
+  ASSERT_EQ(r.cells.size(), ck.cells.size());
+  ASSERT_EQ(r.W.size(), ck.W.size());
+  for (std::size_t ib = 0; ib < ck.W.size(); ++ib) {
+    EXPECT_TRUE(same(r.W[ib], ck.W[ib])) << "W of block " << ib;
+    EXPECT_TRUE(r.cells[ib] == ck.cells[ib]) << "cells of block " << ib;
+  }
+  EXPECT_TRUE(same(r.circulation, ck.circulation));
+  const SteadyResult &rs = r.steady, &cs = ck.steady;
+  ASSERT_EQ(rs.history.size(), cs.history.size());
+  for (std::size_t n = 0; n < cs.history.size(); ++n) {
+    const CycleRecord &a = rs.history[n], &b = cs.history[n];
+    EXPECT_EQ(a.cycle, b.cycle);
+    EXPECT_TRUE(same(a.residual, b.residual) && same(a.drop, b.drop) &&
+                same(a.seconds, b.seconds) && same(a.forces, b.forces))
+        << "steady cycle record " << n;
+  }
+  EXPECT_EQ(rs.converged, cs.converged);
+  EXPECT_EQ(rs.cycles, cs.cycles);
+  EXPECT_TRUE(same(rs.drop, cs.drop) && same(rs.seconds, cs.seconds) &&
+              same(rs.first_residual, cs.first_residual));
+  ASSERT_EQ(r.unsteady, ck.unsteady);
+  if (!ck.unsteady) return;
+  const UnsteadyState &a = r.state, &b = ck.state;
+  EXPECT_EQ(a.step, b.step);
+  ASSERT_EQ(a.Wn.size(), b.Wn.size());
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t ib = 0; ib < b.Wn.size(); ++ib) {
+    EXPECT_TRUE(same(a.Wn[ib], b.Wn[ib]) && same(a.Wnm1[ib], b.Wnm1[ib])) << ib;
+    EXPECT_TRUE(same(a.Vn[ib], b.Vn[ib]) && same(a.Vnm1[ib], b.Vnm1[ib])) << ib;
+    for (int d = 0; d < 3; ++d) EXPECT_TRUE(same(a.dV[ib][d], b.dV[ib][d])) << ib << " " << d;
+  }
+  for (std::size_t ib = 0; ib < b.nodes.size(); ++ib) EXPECT_TRUE(same(a.nodes[ib], b.nodes[ib]));
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t n = 0; n < b.steps.size(); ++n) {
+    const StepRecord &x = a.steps[n], &y = b.steps[n];
+    EXPECT_EQ(x.step, y.step);
+    EXPECT_EQ(x.inner, y.inner);
+    EXPECT_TRUE(same(x.time, y.time) && same(x.alpha_deg, y.alpha_deg) &&
+                same(x.plunge, y.plunge) && same(x.inner_drop, y.inner_drop) &&
+                same(x.seconds, y.seconds) && same(x.forces, y.forces) &&
+                same(x.structure, y.structure))
+        << "step record " << n;
+  }
+  EXPECT_EQ(a.periods, b.periods);
+  EXPECT_EQ(a.periodic, b.periodic);
+  ASSERT_EQ(a.harmonics.points.size(), b.harmonics.points.size());
+  for (std::size_t n = 0; n < b.harmonics.points.size(); ++n) {
+    const SurfacePoint &x = a.harmonics.points[n], &y = b.harmonics.points[n];
+    EXPECT_TRUE(same(std::vector<Vec3>{x.x, x.normal}, std::vector<Vec3>{y.x, y.normal}) &&
+                same(x.cp, y.cp))
+        << "point " << n;
+    EXPECT_EQ(x.patch, y.patch);
+  }
+  EXPECT_TRUE(same(a.harmonics.mean, b.harmonics.mean) && same(a.harmonics.re, b.harmonics.re) &&
+              same(a.harmonics.im, b.harmonics.im));
+  EXPECT_TRUE(same(a.sum_mean, b.sum_mean) && same(a.sum_re, b.sum_re) && same(a.sum_im, b.sum_im));
+  EXPECT_FALSE(b.structure.empty());
+  EXPECT_TRUE(same(a.structure, b.structure));
 }
 
 Multigrid small_multigrid() {
@@ -127,51 +231,30 @@ Multigrid small_multigrid() {
 
 TEST_F(CheckpointFile, RoundTripIsBitExact) {
   Multigrid mg = small_multigrid();
-  const Checkpoint ck = sample(mg.fine(), true);
-  write_checkpoint(path("checkpoint.bin"), ck);
-  const Checkpoint r = read_checkpoint(path("checkpoint.bin"));
-  EXPECT_EQ(r.settings, ck.settings);
-  EXPECT_EQ(r.grid_hash, ck.grid_hash);
-  ASSERT_EQ(r.W.size(), ck.W.size());
-  for (std::size_t ib = 0; ib < ck.W.size(); ++ib) {
-    EXPECT_TRUE(same(r.W[ib], ck.W[ib]));
-    EXPECT_EQ(r.cells[ib].i, ck.cells[ib].i);
+  for (bool unsteady : {false, true}) {
+    const Checkpoint ck = sample(mg.fine(), unsteady);
+    write_checkpoint(path("checkpoint.bin"), ck);
+    const Checkpoint r = read_checkpoint(path("checkpoint.bin"));
+    expect_same(r, ck);
+    // It fits the level it was made for.
+    check_checkpoint(r, path("checkpoint.bin"), ck.settings, ck.grid_hash, mg.fine());
   }
-  EXPECT_EQ(std::memcmp(&r.circulation, &ck.circulation, sizeof(real)), 0);
-  ASSERT_EQ(r.steady.history.size(), ck.steady.history.size());
-  for (std::size_t n = 0; n < ck.steady.history.size(); ++n) {
-    EXPECT_EQ(r.steady.history[n].cycle, ck.steady.history[n].cycle);
-    EXPECT_EQ(r.steady.history[n].residual, ck.steady.history[n].residual);
-    EXPECT_TRUE(same(r.steady.history[n].forces, ck.steady.history[n].forces));
-  }
-  EXPECT_EQ(r.steady.first_residual, ck.steady.first_residual);
-  EXPECT_EQ(r.steady.converged, ck.steady.converged);
-  EXPECT_EQ(r.steady.cycles, ck.steady.cycles);
-  ASSERT_TRUE(r.unsteady);
-  const UnsteadyState &a = r.state, &b = ck.state;
-  EXPECT_EQ(a.step, b.step);
-  for (std::size_t ib = 0; ib < b.Wn.size(); ++ib) {
-    EXPECT_TRUE(same(a.Wn[ib], b.Wn[ib]) && same(a.Wnm1[ib], b.Wnm1[ib]));
-    EXPECT_TRUE(same(a.Vn[ib], b.Vn[ib]) && same(a.Vnm1[ib], b.Vnm1[ib]));
-    for (int d = 0; d < 3; ++d) EXPECT_TRUE(same(a.dV[ib][d], b.dV[ib][d]));
-    ASSERT_EQ(a.nodes[ib].size(), b.nodes[ib].size());
-    EXPECT_EQ(std::memcmp(a.nodes[ib].data(), b.nodes[ib].data(), b.nodes[ib].size() * 24), 0);
-  }
-  ASSERT_EQ(a.steps.size(), b.steps.size());
-  for (std::size_t n = 0; n < b.steps.size(); ++n) {
-    EXPECT_EQ(a.steps[n].step, b.steps[n].step);
-    EXPECT_EQ(a.steps[n].time, b.steps[n].time);
-    EXPECT_EQ(a.steps[n].inner, b.steps[n].inner);
-    EXPECT_TRUE(same(a.steps[n].forces, b.steps[n].forces));
-    EXPECT_TRUE(same(a.steps[n].structure, b.steps[n].structure));
-  }
-  EXPECT_EQ(a.periods, b.periods);
-  ASSERT_EQ(a.harmonics.points.size(), b.harmonics.points.size());
-  EXPECT_EQ(a.harmonics.points[2].patch, "airfoil");
-  EXPECT_EQ(a.harmonics.points[2].cp, b.harmonics.points[2].cp);
-  EXPECT_TRUE(same(a.harmonics.re, b.harmonics.re) && same(a.sum_im, b.sum_im));
-  // It fits the level it was made for.
-  check_checkpoint(r, path("checkpoint.bin"), ck.settings, ck.grid_hash, mg.fine());
+}
+
+// tests/fixtures/checkpoint_v2.bin was written by write_checkpoint(fixture_sample()) at format
+// version 2 (set SG_WRITE_CHECKPOINT_FIXTURE=<file> to write it again). A change of the layout
+// without a new version fails here; a new version needs a new fixture, and so a decision on
+// what becomes of the old files.
+TEST_F(CheckpointFile, StoredFixtureReadsAndWritesTheSameBytes) {
+  if (const char* out = std::getenv("SG_WRITE_CHECKPOINT_FIXTURE"))
+    write_checkpoint(out, fixture_sample());
+  const std::string stored = STILLGRID_SOURCE_DIR "/tests/fixtures/checkpoint_v2.bin";
+  ASSERT_EQ(kCheckpointVersion, 2u)
+      << "a new checkpoint version: store a fixture for it beside " << stored;
+  expect_same(read_checkpoint(stored), fixture_sample());
+  write_checkpoint(path("checkpoint.bin"), fixture_sample());
+  EXPECT_TRUE(bytes(path("checkpoint.bin")) == bytes(stored))
+      << "write_checkpoint no longer writes the stored version-2 bytes";
 }
 
 TEST_F(CheckpointFile, DamagedFilesNameTheFileAndTheFault) {
