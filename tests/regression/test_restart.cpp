@@ -1,12 +1,13 @@
-// Long runs that survive faults, through the stillgrid executable: a run killed with SIGKILL at an
-// arbitrary moment and restarted from its last checkpoint ends bit-identical to the run that was
-// not interrupted (history rows and summary numbers, steady and unsteady); SIGTERM and SIGINT stop
-// cleanly with a checkpoint, summary.json and the command that resumes; a diverging case stops
-// with exit code 3 naming the cell; bad restarts are refused with one line, and bad modal data
-// ends an aeroelastic run before any flow is computed.
+// Long runs that survive faults, through the stillgrid executable: a run killed with SIGKILL right
+// after a given checkpoint appeared (no clock decides when) and restarted from its last checkpoint
+// ends bit-identical to the run that was not interrupted (history rows and summary numbers, steady
+// and unsteady); SIGTERM and SIGINT stop cleanly with a checkpoint, summary.json and the command
+// that resumes; a diverging case stops with exit code 3 naming the cell; bad restarts are refused
+// with one line, and bad modal data ends an aeroelastic run before any flow is computed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,8 +15,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <thread>
 
@@ -152,30 +153,36 @@ void expect_finished_run_restarts_the_same(const std::string& case_dir,
   expect_same_results(ref, done, files);
 }
 
-// A kill time that falls inside the run: at most `fraction` of the uninterrupted run's `key`
-// seconds (its summary.json), so that a fast machine cannot finish the run first.
-int window_ms(const std::string& ref, const char* key, double fraction) {
-  const auto j = nlohmann::json::parse(slurp(ref + "/summary.json"));
-  return std::max(1, int(1000 * fraction * j.at(key).get<double>()));
-}
-
-int random_ms(int lo, int hi) {
-  static std::mt19937 gen(std::random_device{}());
-  const int ms = std::uniform_int_distribution<int>(lo, hi)(gen);
-  std::printf("  killing %d ms after the checkpoint appeared\n", ms);
-  return ms;
-}
-
-// Starts a run (or restart), kills it with SIGKILL `ms` after `file` appears; the run must still
-// have been going.
+// Starts a run (or restart) and kills it with SIGKILL as soon as its checkpoint.bin satisfies
+// `reached` (a deterministic point: after checkpoint k appeared, whatever the machine's speed);
+// the run must still have been going. Each new checkpoint is a new file (written beside it and
+// renamed), so it is read once, when its inode changes.
 void kill_after(const std::string& case_dir, const std::vector<std::string>& sets,
-                const std::vector<std::string>& extra, const std::string& file, int ms,
-                const std::string& log) {
+                const std::vector<std::string>& extra, const std::string& dir,
+                const std::function<bool(const sg::Checkpoint&)>& reached, const std::string& log) {
   Child c(case_dir, sets, extra, log);
-  ASSERT_TRUE(c.wait_for(file)) << "the run ended before writing " << file << ":\n" << slurp(log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+  const std::string file = dir + "/checkpoint.bin";
+  ino_t seen = 0;
+  bool hit = false;
+  while (!hit && c.running()) {
+    struct stat st;
+    if (stat(file.c_str(), &st) == 0 && st.st_ino != seen) {
+      seen = st.st_ino;
+      hit = reached(sg::read_checkpoint(file));
+    }
+    if (!hit) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(hit) << "the run ended before writing the checkpoint to be killed after:\n"
+                   << slurp(log);
   c.signal(SIGKILL);
   ASSERT_EQ(c.wait(), -SIGKILL) << "the run ended before it was killed:\n" << slurp(log);
+}
+
+bool steady_cycle_at_least(const sg::Checkpoint& ck, int cycle) {
+  return !ck.unsteady && ck.steady.cycles >= cycle;
+}
+bool step_at_least(const sg::Checkpoint& ck, int step) {
+  return ck.unsteady && ck.state.step >= step;
 }
 
 class Restart : public sg::testing::ScratchDirTest {};
@@ -186,11 +193,13 @@ TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
   const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  // The first checkpoint comes at cycle 100 of about 450: the run has most of its time still to go.
-  kill_after(kSteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin",
-             random_ms(0, window_ms(ref, "wall_seconds", 0.4)), path("kill.log"));
+  // Checkpoints every 10 cycles of about 450: killed after the one of cycle 200.
+  kill_after(
+      kSteady, sets, {"-q", "-o", dir}, dir,
+      [](const sg::Checkpoint& ck) { return steady_cycle_at_least(ck, 200); }, path("kill.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   std::printf("  restarting after cycle %d\n", ck.steady.cycles);
+  EXPECT_GE(ck.steady.cycles, 200);
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
   ASSERT_EQ(run(kSteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
@@ -205,14 +214,16 @@ TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
                                   "time.periods=3", "time.inner_cycles=15"});
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  // The first steady checkpoint comes at cycle 10 of 150, the first unsteady one after step 1 of
-  // 24: each kill falls within the stage that is under way.
-  kill_after(kUnsteady, sets, {"-q", "-o", dir}, dir + "/checkpoint.bin",
-             random_ms(0, window_ms(ref, "wall_seconds", 0.6)), path("kill1.log"));
+  // Steady checkpoints every 10 cycles of 150, unsteady ones after every step of 24: killed after
+  // the steady checkpoint of cycle 70, then after that of physical step 10.
+  kill_after(
+      kUnsteady, sets, {"-q", "-o", dir}, dir,
+      [](const sg::Checkpoint& ck) { return steady_cycle_at_least(ck, 70); }, path("kill1.log"));
   std::printf("  restarting after steady cycle %d\n",
               sg::read_checkpoint(dir + "/checkpoint.bin").steady.cycles);
-  kill_after(kUnsteady, sets, {"-q", "--restart", dir}, dir + "/history.csv",
-             random_ms(0, window_ms(ref, "unsteady_wall_seconds", 0.6)), path("kill2.log"));
+  kill_after(
+      kUnsteady, sets, {"-q", "--restart", dir}, dir,
+      [](const sg::Checkpoint& ck) { return step_at_least(ck, 10); }, path("kill2.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   std::printf("  restarting after %s %d\n", ck.unsteady ? "physical step" : "steady cycle",
               ck.unsteady ? ck.state.step : ck.steady.cycles);
@@ -382,13 +393,15 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
                                          "output.checkpoint_every=20"};
   const std::string ref = path("ref"), dir = path("run");
   ASSERT_EQ(run(agard, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
-  // history.csv first appears after about 2 of the 18 steps.
-  kill_after(agard, sets, {"-q", "-o", dir}, dir + "/history.csv",
-             random_ms(0, window_ms(ref, "unsteady_wall_seconds", 0.4)), path("kill.log"));
+  // Killed after the checkpoint of physical step 6 of 18.
+  kill_after(
+      agard, sets, {"-q", "-o", dir}, dir,
+      [](const sg::Checkpoint& ck) { return step_at_least(ck, 6); }, path("kill.log"));
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   ASSERT_TRUE(ck.unsteady);
   EXPECT_FALSE(ck.state.structure.empty());
   std::printf("  restarting after physical step %d\n", ck.state.step);
+  EXPECT_GE(ck.state.step, 6);
   ASSERT_EQ(run(agard, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
       << slurp(path("restart.log"));
   expect_same_results(ref, dir, {"steady_history.csv", "history.csv"});

@@ -262,9 +262,10 @@ std::string slurp(const std::string& p) {
 
 // `stillgrid run CASE --set aeroelastic.vf=V ... (--output D | --restart D)`: ζ = 0.27 − V_f,
 // ω/ω_α = 2 V_f; V_f ≥ 0.3 diverges; V_f = 0.2 has bad input; V_f = 0.21 writes no damping.
-// FAKE_SLEEP: seconds per step (SIGINT / SIGTERM then stop it as the real run does).
+// FAKE_HOLD: after step 2 the run writes `held` and waits for a signal (SIGINT / SIGTERM then
+// stop it as the real run does).
 const char* kFakeRun = R"SH(#!/bin/sh
-vf=""; out=""; restart=0
+vf=""; out=""; restart=0; holder=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --set) case "$2" in aeroelastic.vf=*) vf="${2#aeroelastic.vf=}";; esac; shift 2;;
@@ -276,6 +277,7 @@ done
 echo "$OMP_NUM_THREADS" > "$out/threads"
 echo "restart=$restart" >> "$out/calls"
 stop() {
+  [ -n "$holder" ] && kill "$holder" 2>/dev/null
   : > "$out/checkpoint.bin"
   printf '{"converged": false, "stopped": "%s", "aeroelastic": {"vf": %s}}\n' "$1" "$vf" > "$out/summary.json"
   echo "stillgrid: stopped by $1" >&2
@@ -294,7 +296,12 @@ while [ $i -le 10 ]; do
   echo "step $i/10 t=$i xi1=0.0"
   x=$(awk -v i="$i" -v v="$vf" 'BEGIN { print sin(i) * exp((v - 0.27) * 10 * i) }')
   echo "$i,$x" >> "$out/history.csv"
-  if [ -n "$FAKE_SLEEP" ]; then sleep "$FAKE_SLEEP"; fi
+  if [ -n "$FAKE_HOLD" ] && [ $i -eq 2 ]; then
+    : > "$out/held"
+    sleep 600 &
+    holder=$!
+    wait "$holder"
+  fi
   i=$((i + 1))
 done
 if awk -v v="$vf" 'BEGIN { exit !(v >= 0.3) }'; then
@@ -434,18 +441,19 @@ TEST_F(FlutterSweep, AChildWithBadInputAbortsTheSweepWithItsErrorLine) {
 
 TEST_F(FlutterSweep, SigintStopsTheRunsAndTheSameCommandResumes) {
   const std::string log = path("d");
-  setenv("FAKE_SLEEP", "0.2", 1);
+  setenv("FAKE_HOLD", "1", 1);
   const pid_t pid = start({"--vf", "0.25,0.29"}, log);
-  // Wait until both runs are under way.
-  for (int k = 0; k < 200; ++k) {
-    if (slurp(path("sweep/vf_0.2500/stdout.log")).find("step 2/") != std::string::npos &&
-        slurp(path("sweep/vf_0.2900/stdout.log")).find("step 2/") != std::string::npos)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  // Both runs are under way, holding after step 2 until the signal comes (a minute at most,
+  // so that a run that never gets there fails the test instead of hanging it).
+  for (int k = 0; k < 12000 && !(fs::exists(path("sweep/vf_0.2500/held")) &&
+                                 fs::exists(path("sweep/vf_0.2900/held")));
+       ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(path("sweep/vf_0.2500/held")) && fs::exists(path("sweep/vf_0.2900/held")))
+      << err(log);
   kill(pid, SIGINT);
   EXPECT_EQ(wait(pid), 130) << err(log);
-  unsetenv("FAKE_SLEEP");
+  unsetenv("FAKE_HOLD");
   std::printf("%s", err(log).c_str());
   EXPECT_NE(err(log).find("stillgrid: flutter sweep stopped by SIGINT: 0 of 2 runs finished"),
             std::string::npos);

@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -137,22 +136,18 @@ TEST(StructurePlate, RotatingMeshAndGrainTogetherChangesNothing) {
 // AGARD 445.6 weakened wing vs the reference modal model (Yates' calculated frequencies and the
 // AeroFoam shapes, uz at the 121 structural nodes).
 TEST(StructurePlate, Agard445AgainstReferenceModes) {
-  const std::filesystem::path dir =
-      std::filesystem::path(STILLGRID_DATA_DIR) / "agard445_modes";
+  const std::filesystem::path dir = std::filesystem::path(STILLGRID_DATA_DIR) / "agard445_modes";
   const ModalModel ref = read_modal(dir);
 
-  const auto t0 = std::chrono::steady_clock::now();
   Agard445PlateSpec spec;  // default mesh 40 x 40
   PlateModes pm;
   const ModalModel plate = agard445_modal_model(spec, ref.nodes, &pm);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Agard445PlateSpec coarse = spec;
   coarse.n_chord = coarse.n_span = 20;
   const PlateModes pc = plate_modes(agard445_plate_problem(coarse), 4);
 
-  std::printf("  AGARD 445.6 plate, %dx%d MITC4, %d free DOFs, mass %.4f kg, %.2f s\n",
-              spec.n_chord, spec.n_span, pm.n_free_dofs, pm.mass, seconds);
+  std::printf("  AGARD 445.6 plate, %dx%d MITC4, %d free DOFs, mass %.4f kg\n", spec.n_chord,
+              spec.n_span, pm.n_free_dofs, pm.mass);
   std::printf("  mode  f_plate[Hz]  f_ref[Hz]   diff    f(20x20)  MAC\n");
   for (int k = 0; k < 4; ++k) {
     std::vector<double> a, b;
