@@ -1,5 +1,6 @@
 // AGARD 445.6 at M = 0.96 (cases/agard445, default grid): the steady start and three coupled
-// steps of each wall method with the reference modes, against stored values. The tolerances are
+// steps of each wall method with the reference modes, and of the transpiration method with the
+// built-in plate modes, against stored values. The tolerances are
 // far above round-off and far below a change of the method (an error in the modal transfer, the
 // units or the coupling moves ξ by percent).
 #include <gtest/gtest.h>
@@ -41,10 +42,11 @@ Start& start() {
   return s;
 }
 
-std::vector<real> three_steps(WallMethod method) {
+// Three coupled steps from the steady start with the modes of `modes` (a case of the same flow).
+std::vector<real> three_steps(WallMethod method, const CaseConfig& modes) {
   Start& st = start();
   Multigrid mg = *st.steady;
-  const AeroelasticSetup ae = make_aeroelastic(st.c);
+  const AeroelasticSetup ae = make_aeroelastic(modes);
   structure::TpsOptions tps;
   tps.plane_axes = {0, 2};
   coupling::ModalWall wall(ae.model, st.grid, mg.fine(), ae.scales, ae.start, tps);
@@ -58,20 +60,37 @@ std::vector<real> three_steps(WallMethod method) {
   return xi;
 }
 
+// Relative tolerance per mode: far above round-off (a rerun gives the same bits) and far below a
+// change of the method (an error in the modal transfer, the units or the coupling moves xi by
+// percent; the two wall methods differ by 0.11 % in mode 1 and 26 % in mode 2). Each mode is held
+// to its own size: 1e-4 |xi_1| was 11 % of mode 4.
+constexpr real kRelTol = 1e-4;
+
+void expect_stored(const std::vector<real>& xi, const real (&stored)[4], const char* what) {
+  ASSERT_EQ(xi.size(), 4u);
+  for (int m = 0; m < 4; ++m)
+    EXPECT_NEAR(xi[m], stored[m], kRelTol * std::abs(stored[m])) << what << ", mode " << m + 1;
+}
+
 }  // namespace
 
-// Stored from this test (2026-12-15, the grid with the tip closed within the semispan, CFL 5): the
-// two methods agree on ξ₁ to 0.11 %. One test for both methods, so the steady start is computed
-// once.
+// Stored from this test at commit 971fbb8 (2026-12-15, the grid with the tip closed within the
+// semispan, CFL 5), reproduced to 10 digits at f6c782a (2026-12-17): the two methods agree on xi_1
+// to 0.11 %. One test for both methods, so the steady start is computed once.
 TEST(Agard445, ThreeCoupledStepsOfBothMethods) {
   const real tr[4] = {4.6411133433e-05, -4.4942675421e-07, -1.9506906678e-07, 4.0767073723e-08};
   const real mg[4] = {4.6461708234e-05, -5.6577658905e-07, -1.6018825664e-07, 4.5694123202e-08};
-  for (auto [method, stored] :
-       {std::pair{WallMethod::Transpiration, tr}, std::pair{WallMethod::MovingGrid, mg}}) {
-    const std::vector<real> xi = three_steps(method);
-    for (int m = 0; m < 4; ++m)
-      EXPECT_NEAR(xi[m], stored[m], 1e-4 * std::abs(stored[0]))
-          << (method == WallMethod::Transpiration ? "transpiration" : "moving grid") << ", mode "
-          << m + 1;
-  }
+  expect_stored(three_steps(WallMethod::Transpiration, start().c), tr, "transpiration");
+  expect_stored(three_steps(WallMethod::MovingGrid, start().c), mg, "moving grid");
+}
+
+// The same three steps with the built-in plate modes (aeroelastic.modes = "plate": a 40 x 40
+// MITC4 plate of the AGARD 445.6 planform, docs/structure.md), so that a clone without the
+// reference modes still runs a coupled regression. Stored from this test at commit f6c782a
+// (2026-12-17), transpiration.
+TEST(Agard445, ThreeCoupledStepsWithThePlateModes) {
+  const CaseConfig plate =
+      load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445", {"aeroelastic.modes=plate"});
+  const real tr[4] = {4.6376536742e-05, 4.3403058168e-07, -1.4115791721e-07, 4.1537125790e-08};
+  expect_stored(three_steps(WallMethod::Transpiration, plate), tr, "plate modes");
 }

@@ -32,7 +32,8 @@ StepRecord fourth_step(const std::string& method) {
 // Stored from `build/stillgrid run cases/naca0012_ct5 --set grid.ni=96 --set grid.nj=24
 // --set multigrid.levels=3 --set solver.max_cycles=300 --set time.steps_per_period=24
 // --set time.periods=1 --set time.inner_cycles=15 --set wall.method=<method>` (history.csv, step 4,
-// 2026-12-13). Loads of capped inner iterations: a change of 1e-6 means the scheme changed.
+// commit 8470b31, 2026-12-13). Loads of capped inner iterations: a change of 1e-6 means the scheme
+// changed.
 TEST(Ct5, MovingGridFirstSteps) {
   const StepRecord r = fourth_step("moving-grid");
   EXPECT_NEAR(r.alpha_deg, 2.18972376, 1e-7);

@@ -45,7 +45,8 @@ TEST(Naca0012, NoLiftAtZeroIncidenceOnSymmetricGrid) {
 }
 
 // Stored values from `build/stillgrid run cases/naca0012_steady --set grid.ni=96 --set grid.nj=24
-// --set multigrid.levels=3 --set solver.max_cycles=300 --set solver.residual_drop=8` (2026-12-15,
+// --set multigrid.levels=3 --set solver.max_cycles=300 --set solver.residual_drop=8` (commit
+// 971fbb8, 2026-12-15,
 // after the wake cut's first cells were limited to an aspect ratio of 30; see docs/validation.md
 // for the grid study). Tolerances: the loads of a run converged by > 6
 // orders change by < 1e-6 with the thread count and compiler reassociation; a change of the
