@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "../support/cgrid.hpp"
+#include "../support/uniform.hpp"
 #include "coupling/modal_wall.hpp"
 #include "gridgen/airfoil.hpp"
 #include "io/case_setup.hpp"
@@ -114,17 +115,7 @@ void expect_uniform_flow_preserved(const Grid& base, const GridAtTime& grid_at, 
   UnsteadySolver s(mg, open, fp, ReferenceValues{}, clock, up,
                    [&](real t) { return walls_to_farfield(grid_at(t)); });
   for (int n = 0; n < 5; ++n) s.step();
-  const State inf = to_conservative(fp.inf, fp.gas);
-  real worst = 0;
-  for (const auto& b : mg.fine().blocks) {
-    const Layout& L = b.lay();
-    for (int k = 0; k < L.n.k; ++k)
-      for (int j = 0; j < L.n.j; ++j)
-        for (int i = 0; i < L.n.i; ++i)
-          for (int q = 0; q < NVAR; ++q)
-            worst = std::max(worst, std::abs(b.W.c[q][L.idx(i, j, k)] - inf[q]));
-  }
-  EXPECT_LE(worst, 1e-12);
+  EXPECT_LE(max_deviation(mg, fp), 1e-12);
 }
 
 PrescribedMotion mode_motion(const std::string& mode, real amp) {

@@ -9,6 +9,7 @@
 
 #include "../support/cgrid.hpp"
 #include "../support/grids.hpp"
+#include "../support/uniform.hpp"
 #include "gridgen/airfoil.hpp"
 #include "mesh/metrics.hpp"
 #include "motion/wall_motion.hpp"
@@ -23,21 +24,6 @@ namespace {
 // each so that two multigrid levels exist.
 Grid two_blocks() {
   return split_pair({8, 8, 4}, curved_map, 0.2, 3);
-}
-
-real max_deviation(Multigrid& mg, const FlowParams& fp) {
-  const State inf = to_conservative(fp.inf, fp.gas);
-  real worst = 0;
-  for (int l = 0; l < mg.levels(); ++l)
-    for (const auto& b : mg.level(l).blocks) {
-      const Layout& L = b.lay();
-      for (int k = 0; k < L.n.k; ++k)
-        for (int j = 0; j < L.n.j; ++j)
-          for (int i = 0; i < L.n.i; ++i)
-            for (int q = 0; q < NVAR; ++q)
-              worst = std::max(worst, std::abs(b.W.c[q][L.idx(i, j, k)] - inf[q]));
-    }
-  return worst;
 }
 
 void run_gcl(const GridAtTime& grid_at, const PrescribedMotion& m) {
