@@ -76,7 +76,7 @@ target_compile_definitions(sg_core PUBLIC
 sg_layer(sg_mesh DIRS mesh DEPS sg_core)
 sg_layer(sg_gridgen DIRS gridgen DEPS sg_mesh)
 sg_layer(sg_gridio DIRS gridio DEPS sg_mesh ${CGNS_LIBRARY} ${HDF5_C_LIBRARIES})
-target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR})
+target_include_directories(sg_gridio PUBLIC ${CGNS_INCLUDE_DIR} PRIVATE ${HDF5_INCLUDE_DIRS})
 sg_layer(sg_solver DIRS flow numerics bc solver DEPS sg_mesh)
 if(STILLGRID_NATIVE)
   target_compile_options(sg_solver PRIVATE -march=native)

@@ -1,11 +1,14 @@
 // stillgrid command line: run a case, benchmark the kernels.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
+#include <csignal>
+#include <new>
 
 #include "app/bench.hpp"
 #include "app/flutter.hpp"
 #include "app/run.hpp"
 #include "core/error.hpp"
+#include "io/files.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"stillgrid: time-domain aeroelasticity on a grid that never moves"};
@@ -34,6 +37,9 @@ int main(int argc, char** argv) {
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
 
   CLI11_PARSE(app, argc, argv);
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG instead of killing the process,
+  // so that the writer can report the file and keep the previous one (io/files.hpp).
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     if (*run) return sg::app::run_case(ro);
     if (*flutter) return sg::app::run_flutter(fo);
@@ -43,6 +49,15 @@ int main(int argc, char** argv) {
     }
   } catch (const sg::InputError& e) {
     fmt::print(stderr, "stillgrid: error: {}\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // Files are written atomically: what was written before (the last checkpoint) is intact.
+    const sg::AvailableMemory m = sg::available_memory();
+    fmt::print(stderr,
+               "stillgrid: error: out of memory: an allocation failed (std::bad_alloc) with "
+               "{:.3g} GB available ({}) or a lower ulimit -v; files already written, the last "
+               "checkpoint among them, are kept\n",
+               m.bytes / 1e9, m.source);
     return 1;
   }
   return 0;

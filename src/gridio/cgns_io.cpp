@@ -1,8 +1,10 @@
 #include "gridio/cgns_io.hpp"
 
 #include <cgnslib.h>
+#include <hdf5.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <map>
 #include <numeric>
@@ -22,10 +24,20 @@ void check(int ier, const std::string& path, const std::string& what) {
   if (ier != CG_OK) input_error("{}: {}: {}", path, what, cg_get_error());
 }
 
+// HDF5 closes the files left open at exit from an atexit handler. A file whose close failed
+// (a full disk, a file-size limit) stays open inside HDF5, and that handler then crashes (HDF5
+// 1.10): stillgrid would end in a segmentation fault after its error message. Every file is
+// closed by CgFile, so the handler is not needed; this must come before any other HDF5 call.
+void no_hdf5_atexit() {
+  static const bool done = (H5dont_atexit(), true);
+  (void)done;
+}
+
 // An open CGNS file, closed on every exit path.
 class CgFile {
  public:
   CgFile(const std::string& file, int mode, const std::string& path) {
+    no_hdf5_atexit();
     if (mode == CG_MODE_WRITE) check(cg_set_file_type(CG_FILE_HDF5), path, "selecting HDF5");
     check(cg_open(file.c_str(), mode, &fn_), path,
           mode == CG_MODE_WRITE ? "cannot create " + file : std::string("cannot open as CGNS"));
@@ -39,7 +51,7 @@ class CgFile {
   void close(const std::string& path) {
     const int ier = cg_close(fn_);
     fn_ = -1;
-    check(ier, path, "closing");
+    check(ier, path, "closing (a full disk, or a file-size limit, ulimit -f?)");
   }
 
  private:
@@ -122,6 +134,25 @@ void check_writable(const std::string& path, const Grid& g, const std::vector<Ce
   }
 }
 
+// The SIDS data class of the array at the current node (cg_goto): the base's
+// NormalizedByUnknownDimensional (solver units) with the dimensional exponents (mass, length,
+// time) of the quantities stillgrid writes; the Mach number and the pressure coefficient are
+// nondimensional parameters. Other names keep the base's class.
+void data_class(const std::string& name, const std::string& path, const std::string& what) {
+  if (name == "Mach" || name == "CoefPressure") {
+    check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), path, what);
+    return;
+  }
+  static const std::map<std::string, std::array<float, 5>> exponents = {
+      {"CoordinateX", {0, 1, 0, 0, 0}}, {"CoordinateY", {0, 1, 0, 0, 0}},
+      {"CoordinateZ", {0, 1, 0, 0, 0}}, {"Density", {1, -3, 0, 0, 0}},
+      {"VelocityX", {0, 1, -1, 0, 0}},  {"VelocityY", {0, 1, -1, 0, 0}},
+      {"VelocityZ", {0, 1, -1, 0, 0}},  {"Pressure", {1, -1, -2, 0, 0}}};
+  const auto e = exponents.find(name);
+  if (e != exponents.end())
+    check(cg_exponents_write(CGNS_ENUMV(RealSingle), e->second.data()), path, what);
+}
+
 struct Writer {
   const std::string& path;  // for messages; the data go to the temporary file
   const Grid& g;
@@ -167,6 +198,9 @@ struct Writer {
       int id = 0;
       check(cg_coord_write(fn, base, z, CGNS_ENUMV(RealDouble), names[d], c.data(), &id), path,
             what);
+      check(cg_goto(fn, base, "Zone_t", z, "GridCoordinates_t", 1, "DataArray_t", id, "end"), path,
+            what);
+      data_class(names[d], path, what);
     }
     return z;
   }
@@ -214,6 +248,9 @@ struct Writer {
       check(cg_field_write(fn, base, z, sol, CGNS_ENUMV(RealDouble), f.name.c_str(),
                            f.values[b].data(), &id),
             path, what);
+      check(cg_goto(fn, base, "Zone_t", z, "FlowSolution_t", sol, "DataArray_t", id, "end"), path,
+            what);
+      data_class(f.name, path, what);
     }
   }
 };
@@ -536,6 +573,11 @@ void write_cgns(const std::string& path, const Grid& g, const std::vector<CellFi
     CgFile file(tmp, CG_MODE_WRITE, path);
     Writer w{path, g, file.fn()};
     check(cg_base_write(file.fn(), "Base", 3, 3, &w.base), path, "writing the base");
+    // SIDS data class, inherited by the coordinates and fields below: nondimensional, in the
+    // solver's units (lengths in the grid's unit, flow values scaled by the free stream).
+    check(cg_goto(file.fn(), w.base, "end"), path, "writing the base");
+    check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), path,
+          "writing the base's DataClass");
     w.families();
     std::vector<int> zones;
     for (int b = 0; b < int(g.blocks.size()); ++b) zones.push_back(w.zone(b));
@@ -552,6 +594,7 @@ Grid read_cgns(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) input_error("{}: no such file", path);
   int file_type = 0;
+  no_hdf5_atexit();
   if (cg_is_cgns(path.c_str(), &file_type) != CG_OK) input_error("{}: not a CGNS file", path);
   CgFile file(path, CG_MODE_READ, path);
   Reader r{path, file.fn()};

@@ -13,12 +13,16 @@ namespace sg::detail {
 std::string read_file_bytes(const std::string& path);
 
 // Runs write(tmp) for tmp = `<path>.tmp`, then renames tmp onto path. If write throws or the
-// rename fails, tmp is removed and `path` is left as it was.
+// rename fails, tmp is removed and `path` is left as it was (an InputError says so).
 template <class Write>
 void write_atomically(const std::string& path, Write&& write) {
   const std::string tmp = path + ".tmp";
   try {
     write(tmp);
+  } catch (const InputError& e) {
+    std::remove(tmp.c_str());
+    throw InputError(fmt::format("{}; the previous {} (if any) is kept", e.what(),
+                                 std::filesystem::path(path).filename().string()));
   } catch (...) {
     std::remove(tmp.c_str());
     throw;

@@ -1,5 +1,6 @@
 #include "io/case_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -9,6 +10,8 @@
 #include "gridgen/wing.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
+#include "io/files.hpp"
+#include "mesh/layout.hpp"
 #include "solver/operator.hpp"
 #include "structure/plate.hpp"
 
@@ -30,48 +33,133 @@ BcType parse_bc(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+gridgen::CGridSpec cgrid_spec(const GridConfig& g) {
+  gridgen::CGridSpec spec;
+  spec.airfoil = g.airfoil;
+  spec.sharp_te = g.sharp_te;
+  spec.n_wake = g.n_wake > 0 ? g.n_wake : g.ni / 6;
+  spec.n_airfoil = g.ni - 2 * spec.n_wake;
+  spec.n_normal = g.nj;
+  spec.farfield = g.farfield;
+  spec.wall_spacing = g.wall_spacing;
+  spec.wake_aspect = g.wake_aspect;
+  spec.span = g.span;
+  if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+  return spec;
+}
+
+gridgen::WingSpec wing_spec(const GridConfig& g) {
+  gridgen::WingSpec spec;
+  spec.section = g.airfoil;
+  spec.root_chord = g.root_chord;
+  spec.tip_chord = g.tip_chord;
+  spec.semispan = g.semispan;
+  spec.sweep_quarter_chord_deg = g.sweep_deg;
+  spec.refinement = g.refinement;
+  spec.n_wake = g.n_wake > 0 ? g.n_wake : spec.n_wake;
+  spec.n_chord = g.ni - 2 * spec.n_wake;
+  spec.n_normal = g.nj;
+  spec.n_span = g.n_span;
+  spec.n_tip_closure = g.n_tip_closure;
+  spec.n_outboard = g.n_outboard;
+  spec.farfield = g.farfield;
+  spec.span_farfield = g.span_farfield;
+  spec.wall_spacing = g.wall_spacing;
+  spec.wake_aspect = g.wake_aspect;
+  if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+  return spec;
+}
+
+// The flow solver's bytes per (ghost-padded) fine-level cell for the case's multigrid levels:
+// Multigrid::memory_bytes of a box of 4 · 2^(levels − 1) cells per active direction (1 across a
+// slab), divided by its padded fine cells. Scaled by a grid's padded cells it gives that grid's
+// memory_bytes_per_cell · cells, 3 % (2D) to 7 % (3D) high for large grids: the probe's coarse
+// levels carry relatively more ghost layers. Levels past the 6th (2D) or 4th (3D) are left out
+// of the probe (they add less than 0.1 %), which keeps it below 40 000 cells.
+double bytes_per_padded_cell(const CaseConfig& c, bool slab) {
+  CaseConfig probe = c;
+  probe.multigrid.levels = std::min(c.multigrid.levels, slab ? 6 : 4);
+  const int n = 4 << (probe.multigrid.levels - 1);
+  Grid g;
+  Block b;
+  b.name = "probe";
+  b.cells = {n, n, slab ? 1 : n};
+  for (int k = 0; k <= b.cells.k; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) b.nodes.push_back({real(i) / n, real(j) / n, real(k) / n});
+  g.blocks.push_back(std::move(b));
+  for (int s = 0; s < 6; ++s)
+    g.patches.push_back({0, whole_face(g.blocks[0], Side(s)),
+                         slab && s >= 4 ? BcType::Symmetry : BcType::Farfield, ""});
+  const Multigrid mg(g, "memory probe", make_flow_params(c), c.rk, make_multigrid_params(probe));
+  return double(mg.memory_bytes()) / double(Layout(g.blocks[0].cells, {true, true, !slab}).size);
+}
+
+std::string human_bytes(double bytes) {
+  return bytes >= 1e12  ? fmt::format("{:.3g} TB", bytes / 1e12)
+         : bytes >= 1e9 ? fmt::format("{:.3g} GB", bytes / 1e9)
+                        : fmt::format("{:.3g} MB", bytes / 1e6);
+}
+
+}  // namespace
+
+MemoryEstimate estimate_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool slab) {
+  MemoryEstimate m;
+  double padded = 0;
+  for (const Index3& n : blocks) {
+    m.cells += double(n.i) * n.j * n.k;
+    // Layout's size, in floating point: the grids this check refuses overflow a long.
+    double p = 1;
+    for (int d = 0; d < 3; ++d) p *= n[d] + (slab && d == 2 ? 0 : 2 * NG);
+    padded += p;
+  }
+  m.bytes = bytes_per_padded_cell(c, slab) * padded;
+  return m;
+}
+
+void check_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool slab) {
+  const MemoryEstimate need = estimate_memory(c, blocks, slab);
+  const AvailableMemory have = available_memory();
+  if (need.bytes <= have.bytes) return;
+  std::string dims;
+  for (const Index3& n : blocks)
+    dims += fmt::format("{}{} x {} x {}", dims.empty() ? "" : " + ", n.i, n.j, n.k);
+  input_error(
+      "{}: the grid of {} = {:.4g} cells needs about {} ({:.0f} bytes per cell, "
+      "memory_bytes_per_cell) but {} is available ({}); make the grid smaller",
+      c.file, dims, need.cells, human_bytes(need.bytes), need.bytes / need.cells,
+      human_bytes(have.bytes), have.source);
+}
+
 Grid make_case_grid(const CaseConfig& c, std::string* source) {
   const GridConfig& g = c.grid;
   Grid grid;
   std::string src;
+  // Generated grids are checked against the memory available before they are built; a grid
+  // file, once read (its nodes are a small part of what the solver needs).
   if (g.type == "naca") {
-    gridgen::CGridSpec spec;
-    spec.airfoil = g.airfoil;
-    spec.sharp_te = g.sharp_te;
-    spec.n_wake = g.n_wake > 0 ? g.n_wake : g.ni / 6;
-    spec.n_airfoil = g.ni - 2 * spec.n_wake;
-    spec.n_normal = g.nj;
-    spec.farfield = g.farfield;
-    spec.wall_spacing = g.wall_spacing;
-    spec.wake_aspect = g.wake_aspect;
-    spec.span = g.span;
-    if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+    const gridgen::CGridSpec spec = cgrid_spec(g);
+    check_memory(c, {{g.ni, g.nj, 1}}, true);
     grid = gridgen::make_airfoil_cgrid(spec);
     src = fmt::format("{} (built-in NACA {} C grid)", c.file, g.airfoil);
   } else if (g.type == "wing") {
-    gridgen::WingSpec spec;
-    spec.section = g.airfoil;
-    spec.root_chord = g.root_chord;
-    spec.tip_chord = g.tip_chord;
-    spec.semispan = g.semispan;
-    spec.sweep_quarter_chord_deg = g.sweep_deg;
-    spec.refinement = g.refinement;
-    spec.n_wake = g.n_wake > 0 ? g.n_wake : spec.n_wake;
-    spec.n_chord = g.ni - 2 * spec.n_wake;
-    spec.n_normal = g.nj;
-    spec.n_span = g.n_span;
-    spec.n_tip_closure = g.n_tip_closure;
-    spec.n_outboard = g.n_outboard;
-    spec.farfield = g.farfield;
-    spec.span_farfield = g.span_farfield;
-    spec.wall_spacing = g.wall_spacing;
-    spec.wake_aspect = g.wake_aspect;
-    if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;
+    const gridgen::WingSpec spec = wing_spec(g);
+    const gridgen::WingLayout wl = gridgen::wing_layout(spec);
+    check_memory(c, {{wl.ni, wl.nj, wl.nk}}, false);
     grid = gridgen::make_wing_grid(spec);
     src = fmt::format("{} (built-in {} wing C-H grid)", c.file, g.airfoil);
   } else {
     src = g.file;
     grid = g.type == "plot3d" ? read_plot3d(g.file) : read_cgns(g.file);
+    std::vector<Index3> cells;
+    bool slab = true;
+    for (const Block& b : grid.blocks) {
+      cells.push_back(b.cells);
+      slab = slab && b.cells.k == 1;
+    }
+    check_memory(c, cells, slab);
     for (const auto& b : g.bc) {
       if (b.block > int(grid.blocks.size()))
         input_error("{}: grid.bc names block {} but {} has {} blocks", c.file, b.block, g.file,

@@ -8,8 +8,22 @@
 namespace sg {
 
 // Builds (generates or reads) the grid of a case, with boundary conditions and connections, and
-// validates its topology. `source` names the grid in error messages.
+// validates its topology. `source` names the grid in error messages. A grid whose flow solver
+// would need more memory than is available is refused first (check_memory): a generated one
+// before it is built, a grid file once read.
 Grid make_case_grid(const CaseConfig& c, std::string* source = nullptr);
+
+// The memory the flow solver (Multigrid::memory_bytes, the `memory_bytes_per_cell` of
+// summary.json times the cells) needs for blocks of these cells with the case's multigrid
+// levels; `slab`: one-cell 2D slabs. Estimated without allocating the grid (a few percent high).
+struct MemoryEstimate {
+  double cells = 0;
+  double bytes = 0;
+};
+MemoryEstimate estimate_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool slab);
+// InputError, one line naming the case, the grid size, the memory needed and the memory
+// available (available_memory), when the estimate exceeds what is available.
+void check_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool slab);
 
 FlowParams make_flow_params(const CaseConfig& c);
 

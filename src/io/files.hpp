@@ -9,6 +9,14 @@ namespace sg {
 // on failure.
 void write_file_atomic(const std::string& path, const std::string& content);
 
+// The memory a new allocation can get: MemAvailable of /proc/meminfo, or less where the
+// process's cgroup (v2 memory.max − memory.current) allows less. `source` says which.
+struct AvailableMemory {
+  double bytes = 0;
+  std::string source;
+};
+AvailableMemory available_memory();
+
 // Creates `dir` (and parents) and checks that a file can be written there; InputError otherwise.
 void prepare_output_dir(const std::string& dir);
 
