@@ -9,7 +9,7 @@ PYTHON = /usr/bin/python3
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = fuzz_case_toml fuzz_plot3d fuzz_cgns fuzz_modal
+FUZZ_TARGETS = fuzz_case_toml fuzz_plot3d fuzz_cgns fuzz_modal fuzz_nastran
 FUZZ_PACKAGES = clang libclang-rt-14-dev
 SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

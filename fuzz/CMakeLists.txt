@@ -22,3 +22,6 @@ target_link_libraries(fuzz_cgns PRIVATE sg_gridio)
 
 sg_fuzz(fuzz_modal)
 target_link_libraries(fuzz_modal PRIVATE sg_structure)
+
+sg_fuzz(fuzz_nastran)
+target_link_libraries(fuzz_nastran PRIVATE sg_structure)

@@ -177,7 +177,7 @@ std::unique_ptr<Aeroelastic> make_coupling(const CaseConfig& c, const Grid& grid
   } catch (const InputError& e) {
     input_error(
         "{}: aeroelastic.modes = {} (the spline's source points are its nodes, in the order of "
-        "nodes.csv): {}",
+        "nodes.csv or of the GRID points): {}",
         c.file, c.aeroelastic.modes, e.what());
   }
 }

@@ -13,6 +13,7 @@
 #include "io/files.hpp"
 #include "mesh/layout.hpp"
 #include "solver/operator.hpp"
+#include "structure/nastran.hpp"
 #include "structure/plate.hpp"
 
 namespace sg {
@@ -244,13 +245,26 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
       }
     model = structure::agard445_modal_model(spec, nodes);
   } else {
-    std::string dir = a.modes;
-    const std::string tag = "@data/";
-    if (dir.rfind(tag, 0) == 0)
-      dir = std::string(STILLGRID_DATA_DIR) + "/" + dir.substr(tag.size());
-    else if (!std::filesystem::path(dir).is_absolute())
-      dir = (std::filesystem::path(c.file).parent_path() / dir).string();
-    model = structure::read_modal(dir);
+    // "@data/..." is the repository's data/; another relative path is the case file's.
+    auto resolve = [&](const std::string& p) {
+      const std::string tag = "@data/";
+      if (p.rfind(tag, 0) == 0) return std::string(STILLGRID_DATA_DIR) + "/" + p.substr(tag.size());
+      if (std::filesystem::path(p).is_absolute()) return p;
+      return (std::filesystem::path(c.file).parent_path() / p).string();
+    };
+    const bool nastran = structure::is_nastran_modes(a.modes);
+    if (nastran && a.nodes.empty())
+      input_error(
+          "{}: aeroelastic.modes = {} (NASTRAN modes) needs aeroelastic.nodes: the bulk data "
+          "file with the GRID cards, or a nodes.csv coordinates table",
+          c.file, a.modes);
+    if (!nastran && !a.nodes.empty())
+      input_error(
+          "{}: aeroelastic.nodes = {}: only NASTRAN modes (a .f06 or .pch file) take it; the "
+          "modal directory {} has its own nodes.csv",
+          c.file, a.nodes, a.modes);
+    model = nastran ? structure::read_nastran_modes(resolve(a.modes), resolve(a.nodes))
+                    : structure::read_modal(resolve(a.modes));
   }
   if (int(model.modes.size()) < a.n_modes)
     input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes, a.modes,

@@ -372,6 +372,7 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     a.enabled = s.table() != nullptr;
     c.resolved["aeroelastic"] = a.enabled ? "present" : "absent";
     s.read("modes", a.modes);
+    s.read("nodes", a.nodes);
     std::vector<int> axes(a.axes.begin(), a.axes.end());
     if (s.has("axes")) {
       const toml::array* arr = s.table()->get("axes")->as_array();

@@ -88,7 +88,9 @@ struct MotionConfig {
 struct AeroelasticConfig {
   bool enabled = false;
   std::string modes = "plate";       // modal directory (docs/structure.md; "@data/..." is the
-                                     // repository's data/), or "plate": the built-in plate model
+                                     // repository's data/), a NASTRAN .f06 or .pch file, or
+                                     // "plate": the built-in plate model
+  std::string nodes;                 // NASTRAN modes: the GRID points (bulk data or nodes.csv)
   std::array<int, 3> axes{0, 2, 1};  // solver axis d = file axis axes[d] (file: x, span, normal)
   int n_modes = 4;                   // the first n modes of the data
   double mass_ratio = 225.82;        // μ

@@ -252,20 +252,30 @@ void check_modal(const ModalModel& model, const std::string& what) {
   }
 }
 
-ModalModel read_modal(const fs::path& dir) {
-  if (!fs::is_directory(dir)) input_error("{}: modal directory not found", dir.string());
-  const CsvTable nodes = read_csv(dir / "nodes.csv");
+NodeTable read_nodes_csv(const fs::path& path) {
+  const CsvTable nodes = read_csv(path);
   expect_header(nodes, {"node", "x_m", "y_m", "z_m"});
   if (nodes.rows.empty()) input_error("{}: no node rows", nodes.file);
-  ModalModel model;
-  std::map<long, std::size_t> index;
+  NodeTable t;
+  std::set<long> seen;
   for (std::size_t r = 0; r < nodes.rows.size(); ++r) {
     const long id = parse_id(nodes, r);
-    if (!index.emplace(id, r).second)
+    if (!seen.insert(id).second)
       input_error("{}:{}: node id {} given twice", nodes.file, nodes.row_line[r], id);
-    model.nodes.push_back(
+    t.ids.push_back(id);
+    t.xyz.push_back(
         {parse_number(nodes, r, 1), parse_number(nodes, r, 2), parse_number(nodes, r, 3)});
   }
+  return t;
+}
+
+ModalModel read_modal(const fs::path& dir) {
+  if (!fs::is_directory(dir)) input_error("{}: modal directory not found", dir.string());
+  NodeTable nodes = read_nodes_csv(dir / "nodes.csv");
+  ModalModel model;
+  model.nodes = std::move(nodes.xyz);
+  std::map<long, std::size_t> index;
+  for (std::size_t r = 0; r < nodes.ids.size(); ++r) index.emplace(nodes.ids[r], r);
   const std::set<int> numbers = mode_numbers(dir);
   if (numbers.empty() || *numbers.begin() != 1)
     input_error("{}: missing file (expected mode1.csv)", (dir / "mode1.csv").string());

@@ -26,6 +26,15 @@ struct ModalModel {
   std::vector<Mode> modes;
 };
 
+// Structural node ids and coordinates, in file order.
+struct NodeTable {
+  std::vector<long> ids;
+  std::vector<Vec3> xyz;
+};
+
+// A nodes.csv file (header `node,x_m,y_m,z_m`, docs/structure.md §1), ids unique.
+NodeTable read_nodes_csv(const std::filesystem::path& path);
+
 // Reads the modal directory `dir` (nodes.csv + mode1.csv .. modeN.csv, N ≥ 1, consecutive).
 // Throws sg::InputError with one line naming the file, line and column or key on any defect:
 // missing file or header, non-numeric value, wrong node count, duplicated or unknown node id,
