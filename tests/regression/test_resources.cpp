@@ -57,14 +57,23 @@ std::vector<std::string> temporaries(const std::string& dir) {
 
 class Resources : public sg::testing::ScratchDirTest {};
 
+// AddressSanitizer reserves terabytes of address space at start-up: an instrumented stillgrid
+// (make sanitize) cannot start under an address-space limit, and its allocator reports a failed
+// allocation itself instead of throwing std::bad_alloc.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+
 }  // namespace
 
 TEST_F(Resources, GridTooLargeForTheMemoryIsRefusedInOneLineBeforeAnyAllocation) {
   // The new user's command of issue 15. Under a 2 GB address-space limit: had the 3.6e9-cell grid
   // been allocated (its nodes alone are 86 GB), the run would end in an allocation failure.
   const std::string log = path("huge.log");
-  EXPECT_EQ(run({"grid.ni=60000", "grid.nj=60000"}, {"-o", path("huge")}, log, RLIMIT_AS,
-                rlim_t(2) << 30),
+  EXPECT_EQ(run({"grid.ni=60000", "grid.nj=60000"}, {"-o", path("huge")}, log,
+                kAsan ? -1 : RLIMIT_AS, rlim_t(2) << 30),
             1);
   const std::string text = slurp(log);
   std::printf("%s", text.c_str());
@@ -95,6 +104,7 @@ TEST_F(Resources, EstimateMatchesTheMemoryTheSolverReports) {
 }
 
 TEST_F(Resources, AnAllocationFailureLaterEndsWithAMessageAndExit1) {
+  if (kAsan) GTEST_SKIP() << "ASan: no address-space limit, no std::bad_alloc";
   // About 0.6 GB for the solver passes the check (where that much is available) but not a 256 MB
   // address-space limit: the allocation fails after the check.
   const std::vector<std::string> sets = {"grid.ni=2048", "grid.nj=512", "grid.n_wake=256",
