@@ -3,13 +3,13 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 PACKAGES = g++ cmake make libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev \
            nlohmann-json3-dev libcgns-dev libhdf5-dev libgtest-dev libbenchmark-dev \
-           python3-matplotlib
+           python3-matplotlib cgns-convert
 PYTHON = /usr/bin/python3
 # Hardening builds: `make sanitize` (ASan + UBSan, unit tests) and `make fuzz` (libFuzzer, clang).
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = fuzz_case_toml fuzz_plot3d fuzz_cgns fuzz_modal
+FUZZ_TARGETS = fuzz_case_toml fuzz_plot3d fuzz_cgns fuzz_modal fuzz_nastran
 FUZZ_PACKAGES = clang libclang-rt-14-dev
 SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
