@@ -563,6 +563,14 @@ std::string case_stem(const std::string& case_path) {
   return s.empty() ? "case" : s;
 }
 
+}  // namespace
+
+std::string flutter_output_dir(const FlutterOptions& o) {
+  return o.output.empty() ? "results/flutter_" + case_stem(o.case_path) : o.output;
+}
+
+namespace {
+
 std::string run_result_text(const FlutterRun& r, double seconds) {
   std::string t;
   if (r.status == RunStatus::Diverged)
@@ -586,7 +594,7 @@ int run_flutter(const FlutterOptions& o) {
     if (trim(s.substr(0, s.find('='))) == "aeroelastic.vf")
       input_error("--set {}: the sweep sets aeroelastic.vf for each run; give the values with --vf",
                   s);
-  const std::string dir = o.output.empty() ? "results/flutter_" + case_stem(o.case_path) : o.output;
+  const std::string dir = flutter_output_dir(o);
   prepare_output_dir(dir);
   const std::string exe = !o.executable.empty() ? o.executable : "/proc/self/exe";
   const std::string identity = run_identity(o, exe);

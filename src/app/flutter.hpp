@@ -34,6 +34,9 @@ struct FlutterOptions {
 // hint).
 CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv);
 
+// The sweep's directory: --output, or results/flutter_<case directory's or file's name>.
+std::string flutter_output_dir(const FlutterOptions& o);
+
 // Runs the sweep. Returns 0 when every run gave a result (ok, not converged or diverged), 2 when
 // some failed otherwise (the summary holds the others), 128 + the signal on SIGINT / SIGTERM; bad
 // input (the --vf list, a child that exits with 1) throws InputError.

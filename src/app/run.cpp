@@ -169,17 +169,8 @@ struct Aeroelastic {
 std::unique_ptr<Aeroelastic> make_coupling(const CaseConfig& c, const Grid& grid,
                                            const Level& fine) {
   AeroelasticSetup ae = make_aeroelastic(c);
-  structure::TpsOptions tps;
-  tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
-  try {
-    coupling::ModalWall wall(ae.model, grid, fine, ae.scales, ae.start, tps);
-    return std::make_unique<Aeroelastic>(Aeroelastic{std::move(ae), std::move(wall)});
-  } catch (const InputError& e) {
-    input_error(
-        "{}: aeroelastic.modes = {} (the spline's source points are its nodes, in the order of "
-        "nodes.csv): {}",
-        c.file, c.aeroelastic.modes, e.what());
-  }
+  coupling::ModalWall wall = make_modal_wall(c, ae, grid, fine);
+  return std::make_unique<Aeroelastic>(Aeroelastic{std::move(ae), std::move(wall)});
 }
 
 // The unsteady stage, from the steady flow or from `resume`; `save` writes a checkpoint. Returns
@@ -391,8 +382,7 @@ int run_case(const RunOptions& o) {
   std::string saved;  // what the last checkpoint holds ("cycle 40", "step 7")
   if (ck) {
     check_checkpoint(*ck, ckpath, settings, grid_hash, mg.fine());
-    for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib) mg.fine().blocks[ib].W = ck->W[ib];
-    mg.set_circulation(ck->circulation);
+    restore_flow(*ck, mg);
     saved = ck->unsteady ? fmt::format("physical step {}", ck->state.step)
                          : fmt::format("steady cycle {}", ck->steady.cycles);
     std::error_code ec;
@@ -407,19 +397,7 @@ int run_case(const RunOptions& o) {
   const double structure_unit_s = aero ? aeroelastic_scales(c).time() : 0;
   // A checkpoint of the run so far, and the history file up to it.
   auto save = [&](const SteadyResult& sr, const UnsteadySolver* us) {
-    Checkpoint k;
-    k.settings = settings;
-    k.grid_hash = grid_hash;
-    for (const auto& b : mg.fine().blocks) {
-      k.cells.push_back(b.lay().n);
-      k.W.push_back(b.W);
-    }
-    k.circulation = mg.circulation();
-    k.steady = sr;
-    if (us) {
-      k.unsteady = true;
-      k.state = us->save_state();
-    }
+    const Checkpoint k = make_checkpoint(settings, grid_hash, mg, sr, us);
     write_checkpoint(ckpath, k);
     if (us) {
       write_file_atomic(out + "/history.csv",

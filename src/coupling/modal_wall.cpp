@@ -1,7 +1,6 @@
 #include "coupling/modal_wall.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -9,48 +8,22 @@
 
 namespace sg::coupling {
 
-std::size_t ModalWall::Vec3Hash::operator()(const Vec3& v) const {
-  const auto h = [](double x) {
-    return std::hash<std::uint64_t>{}(std::bit_cast<std::uint64_t>(x));
-  };
-  return h(v.x) ^ (h(v.y) * 0x9e3779b97f4a7c15ULL) ^ (h(v.z) * 0xc2b2ae3d27d4eb4fULL);
-}
-
-namespace {
-
-// Every node of the grid's wall patches, each once.
-std::vector<Vec3> wall_nodes(const Grid& g) {
-  std::vector<Vec3> pts;
-  for (const auto& p : g.patches) {
-    if (p.type != BcType::Wall) continue;
-    const Block& b = g.blocks[p.block];
-    for (int k = p.range.begin.k; k <= p.range.end.k; ++k)
-      for (int j = p.range.begin.j; j <= p.range.end.j; ++j)
-        for (int i = p.range.begin.i; i <= p.range.end.i; ++i) pts.push_back(b.node(i, j, k));
-  }
-  return pts;
-}
-
-}  // namespace
-
 ModalWall::ModalWall(const structure::ModalModel& model, const Grid& base, const Level& fine,
                      const FlowScales& scales, const structure::ModalState& start,
                      const structure::TpsOptions& tps)
-    : integrator_(model), scales_(scales), estimate_(start) {
+    : integrator_(model), scales_(scales), mesh_(base, fine), estimate_(start) {
   structure::check_modal(model, "structure");
   const int n = int(model.modes.size());
   if (int(start.xi.size()) != n || int(start.xi_dot.size()) != n)
     throw std::logic_error("ModalWall: the initial state must have one value per mode");
   // Shapes at the wall nodes (the material points the wall motion is asked for), in grid units.
-  const std::vector<Vec3> nodes = wall_nodes(base);
+  const std::vector<Vec3>& nodes = mesh_.nodes();
   std::vector<Vec3> nodes_m(nodes.size());
   for (std::size_t i = 0; i < nodes.size(); ++i) nodes_m[i] = scales.length * nodes[i];
   const structure::ModalModel at_nodes = structure::interpolate_modes(model, nodes_m, tps);
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    std::vector<Vec3>& phi = phi_nodes_[nodes[i]];
-    phi.resize(n);
-    for (int m = 0; m < n; ++m) phi[m] = (1 / scales.length) * at_nodes.modes[m].shape[i];
-  }
+  phi_nodes_.assign(nodes.size(), std::vector<Vec3>(n));
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    for (int m = 0; m < n; ++m) phi_nodes_[i][m] = (1 / scales.length) * at_nodes.modes[m].shape[i];
   // Shapes at the wall face centres of the mean wall, for the generalised forces.
   std::vector<Vec3> centres_m;
   for (const Vec3& x : wall_face_centres(fine)) centres_m.push_back(scales.length * x);
@@ -70,11 +43,9 @@ SurfaceMotion ModalWall::motion() const {
   // d = Σ ξ_i φ_i (grid units), q_b = Σ ξ_i' φ_i / a∞ (flow units).
   const auto sum = [this](const std::vector<double>& c, double scale) {
     return [this, c, scale](Vec3 x0) {
-      const auto it = phi_nodes_.find(x0);
-      if (it == phi_nodes_.end())
-        throw std::logic_error("ModalWall: wall motion asked for a point that is not a wall node");
+      const std::vector<Vec3>& phi = phi_nodes_[mesh_.index(x0)];
       Vec3 d{};
-      for (std::size_t m = 0; m < c.size(); ++m) d += (scale * c[m]) * it->second[m];
+      for (std::size_t m = 0; m < c.size(); ++m) d += (scale * c[m]) * phi[m];
       return d;
     };
   };

@@ -5,8 +5,7 @@
 // sub-iterations of the flow, and the wall d = Σ ξ_i φ_i, q_b = Σ ξ_i' φ_i handed to either wall
 // method. The structure works in SI units, the flow in its own (ρ∞, a∞, the grid's length unit).
 #pragma once
-#include <unordered_map>
-
+#include "coupling/wall_mesh.hpp"
 #include "structure/interpolation.hpp"
 #include "structure/modal_integrator.hpp"
 #include "unsteady/unsteady.hpp"
@@ -49,20 +48,16 @@ class ModalWall final : public CoupledStructure {
   structure::ModalIntegrator& integrator() { return integrator_; }
   // Mode shapes at the wall faces (wall_surface order), in metres per unit ξ.
   const std::vector<std::vector<Vec3>>& face_shapes() const { return phi_faces_; }
+  // The wall nodes and faces, and the mode shapes at the nodes ([node][mode], grid units per
+  // unit ξ).
+  const WallMesh& mesh() const { return mesh_; }
+  const std::vector<std::vector<Vec3>>& node_shapes() const { return phi_nodes_; }
 
  private:
-  struct Vec3Hash {
-    std::size_t operator()(const Vec3& v) const;
-  };
-  struct Vec3Equal {
-    bool operator()(const Vec3& a, const Vec3& b) const {
-      return a.x == b.x && a.y == b.y && a.z == b.z;
-    }
-  };
   structure::ModalIntegrator integrator_;
   FlowScales scales_;
-  std::unordered_map<Vec3, std::vector<Vec3>, Vec3Hash, Vec3Equal>
-      phi_nodes_;                             // grid units per unit ξ
+  WallMesh mesh_;
+  std::vector<std::vector<Vec3>> phi_nodes_;  // [node][mode], grid units per unit ξ
   std::vector<std::vector<Vec3>> phi_faces_;  // [mode][face], metres
   structure::ModalState estimate_;
   std::vector<real> q_;          // Q_i from the flow, last update [SI]

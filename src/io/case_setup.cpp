@@ -138,6 +138,20 @@ coupling::FlowScales aeroelastic_scales(const CaseConfig& c) {
   return {a.length_unit, a.rho_mu / a.mass_ratio, speed / c.flow.mach};
 }
 
+coupling::ModalWall make_modal_wall(const CaseConfig& c, const AeroelasticSetup& ae,
+                                    const Grid& grid, const Level& fine) {
+  structure::TpsOptions tps;
+  tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
+  try {
+    return coupling::ModalWall(ae.model, grid, fine, ae.scales, ae.start, tps);
+  } catch (const InputError& e) {
+    input_error(
+        "{}: aeroelastic.modes = {} (the spline's source points are its nodes, in the order of "
+        "nodes.csv): {}",
+        c.file, c.aeroelastic.modes, e.what());
+  }
+}
+
 AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
   const AeroelasticConfig& a = c.aeroelastic;
   AeroelasticSetup s;

@@ -34,6 +34,11 @@ struct AeroelasticSetup {
   double dt() const { return dt_seconds / scales.time(); }  // in flow units
 };
 AeroelasticSetup make_aeroelastic(const CaseConfig& c);
+// The built-in coupling of an aeroelastic case: its modal model splined to the wall of `grid`
+// (`fine` its level), in the planform plane of the solver frame. InputError naming the case file
+// and aeroelastic.modes when the spline cannot be built.
+coupling::ModalWall make_modal_wall(const CaseConfig& c, const AeroelasticSetup& ae,
+                                    const Grid& grid, const Level& fine);
 // The SI values of the flow's units of an aeroelastic case (part of make_aeroelastic, without
 // reading the modal data).
 coupling::FlowScales aeroelastic_scales(const CaseConfig& c);

@@ -428,4 +428,27 @@ std::uint64_t grid_fingerprint(const Grid& g) {
   return h;
 }
 
+Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash, Multigrid& mg,
+                           const SteadyResult& steady, const UnsteadySolver* us) {
+  Checkpoint k;
+  k.settings = settings;
+  k.grid_hash = grid_hash;
+  for (const auto& b : mg.fine().blocks) {
+    k.cells.push_back(b.lay().n);
+    k.W.push_back(b.W);
+  }
+  k.circulation = mg.circulation();
+  k.steady = steady;
+  if (us) {
+    k.unsteady = true;
+    k.state = us->save_state();
+  }
+  return k;
+}
+
+void restore_flow(const Checkpoint& ck, Multigrid& mg) {
+  for (std::size_t ib = 0; ib < ck.W.size(); ++ib) mg.fine().blocks[ib].W = ck.W[ib];
+  mg.set_circulation(ck.circulation);
+}
+
 }  // namespace sg

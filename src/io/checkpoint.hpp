@@ -8,6 +8,7 @@
 
 #include "mesh/grid.hpp"
 #include "solver/level.hpp"
+#include "solver/multigrid.hpp"
 #include "solver/steady.hpp"
 #include "unsteady/unsteady.hpp"
 
@@ -42,6 +43,13 @@ Checkpoint read_checkpoint(const std::string& path);
 // first setting that differs.
 void check_checkpoint(const Checkpoint& ck, const std::string& path, const std::string& settings,
                       std::uint64_t grid_hash, const Level& fine);
+
+// The checkpoint of a run at this point: the fine-level solution and circulation of `mg`, the
+// steady stage so far and, once the unsteady stage has begun (`us` not null), its state.
+Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash, Multigrid& mg,
+                           const SteadyResult& steady, const UnsteadySolver* us);
+// Puts the flow of a checked checkpoint into `mg`: the fine-level solution and the circulation.
+void restore_flow(const Checkpoint& ck, Multigrid& mg);
 
 // FNV-1a 64 over block sizes and node coordinates.
 std::uint64_t grid_fingerprint(const Grid& g);

@@ -63,6 +63,14 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
   return Q;
 }
 
+std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp) {
+  std::vector<WallFaceLoad> loads;
+  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3, const std::string&) {
+    loads.push_back({-(p - fp.inf.p) * S, norm(S)});
+  });
+  return loads;
+}
+
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   std::vector<SurfacePoint> pts;
   each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3 x, const std::string& name) {

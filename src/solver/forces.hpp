@@ -27,6 +27,14 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
 std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
                                      const std::vector<std::vector<Vec3>>& phi);
 
+// Per wall face, in the order of wall_surface: the pressure force −(p − p∞) S_f (as the loads sum
+// it) and the face area |S_f|.
+struct WallFaceLoad {
+  Vec3 force;
+  real area = 0;
+};
+std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp);
+
 struct SurfacePoint {
   Vec3 x;       // face centre
   Vec3 normal;  // unit normal into the fluid

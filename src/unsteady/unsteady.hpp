@@ -120,8 +120,11 @@ class UnsteadySolver {
   real dt() const { return dt_; }
   // The grid at the last completed step (the moved grid, or the fixed one with transpiration).
   const Grid& current_grid() const { return current_; }
-  // Advances one physical step; returns its record.
+  // Advances one physical step; returns its record (run() keeps the records, step() does not).
   StepRecord step();
+  int steps_done() const { return n_; }
+  // The records of the steps run() has taken (with those of a restored run).
+  const std::vector<StepRecord>& records() const { return res_.steps; }
   // Runs, or after restore_state goes on with, the steps up to the end of the run.
   UnsteadyResult run(const StepMonitor& monitor = nullptr, const StepHook& hook = nullptr,
                      const StepControl& control = nullptr);
