@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The layer libraries link into the Python module too (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -87,13 +89,38 @@ sg_layer(sg_unsteady DIRS unsteady DEPS sg_solver sg_motion)
 sg_layer(sg_coupling DIRS coupling DEPS sg_unsteady sg_structure)
 sg_layer(sg_io DIRS io DEPS sg_coupling sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
-sg_layer(sg_app DIRS app DEPS sg_io CLI11::CLI11 benchmark::benchmark)
+sg_layer(sg_driver DIRS driver DEPS sg_io)
+sg_layer(sg_app DIRS app DEPS sg_driver CLI11::CLI11 benchmark::benchmark)
 # The bench's peak-flop loop: the solver's instruction set, with fused multiply-adds.
 set_source_files_properties(src/app/peak.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<BOOL:${STILLGRID_NATIVE}>:-march=native>;-ffp-contract=fast")
 
 add_executable(stillgrid src/app/main.cpp)
 target_link_libraries(stillgrid PRIVATE sg_app)
+
+# The Python module (python/): `stillgrid` in build/python, importable with
+# PYTHONPATH=build/python; built when pybind11 is installed (`make`'s dependency step installs it).
+set(PYBIND11_FINDPYTHON ON)
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, which has NumPy and pytest
+endif()
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  set(STILLGRID_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/stillgrid)
+  pybind11_add_module(stillgrid_python NO_EXTRAS python/_core.cpp)
+  set_target_properties(stillgrid_python PROPERTIES OUTPUT_NAME _core
+                        LIBRARY_OUTPUT_DIRECTORY ${STILLGRID_PYTHON_DIR})
+  target_link_libraries(stillgrid_python PRIVATE sg_app)
+  target_compile_definitions(stillgrid_python PRIVATE STILLGRID_EXE="$<TARGET_FILE:stillgrid>")
+  add_dependencies(stillgrid_python stillgrid)
+  file(GLOB STILLGRID_PY_SOURCES CONFIGURE_DEPENDS python/stillgrid/*.py)
+  add_custom_command(TARGET stillgrid_python POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${STILLGRID_PY_SOURCES}
+                             ${STILLGRID_PYTHON_DIR}
+                     COMMENT "Python package in ${CMAKE_BINARY_DIR}/python")
+else()
+  message(STATUS "pybind11 not found: the Python module is not built")
+endif()
 
 enable_testing()
 include(GoogleTest)
@@ -108,6 +135,13 @@ function(sg_test label file)
                        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 include(tests/tests.cmake)
+if(pybind11_FOUND)
+  # The Python tests (pytest), one ctest test, run with the module of this build.
+  add_test(NAME python COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                               ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES LABELS unit WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=1")
+endif()
 
 if(STILLGRID_FUZZ)
   add_subdirectory(fuzz)

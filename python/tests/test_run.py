@@ -1,0 +1,54 @@
+"""stillgrid.run and the errors: the same code and messages as the executable."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import stillgrid
+from conftest import SMALL_AIRFOIL
+
+
+def cli(*args):
+    return subprocess.run([stillgrid.executable, *args], capture_output=True, text=True)
+
+
+def test_run_matches_the_command_line(root, tmp_path):
+    over = dict(SMALL_AIRFOIL, **{"solver.max_cycles": 40})
+    r = stillgrid.run("cases/naca0012_steady", over, output=str(tmp_path / "py"))
+    assert r.exit_code in (0, 2)
+    sets = [a for k, v in over.items() for a in ("--set", f"{k}={str(v).lower()}")]
+    p = cli("run", "cases/naca0012_steady", *sets, "-q", "--output", str(tmp_path / "cli"))
+    assert p.returncode == r.exit_code, p.stderr
+    with open(tmp_path / "cli" / "summary.json") as f:
+        ref = json.load(f)
+    for key in ("CL", "CD", "CM", "cycles", "residual_drop_orders"):
+        assert r.summary[key] == ref[key], key  # the same bits
+    assert len(r.history["CL"]) == r.summary["cycles"]
+    assert r.history["CL"][-1] == pytest.approx(r.summary["CL"], rel=1e-9)
+
+
+def test_input_error_has_the_executable_message(root):
+    with pytest.raises(stillgrid.InputError) as e:
+        stillgrid.Session("cases/naca0012_steady", {"flow.mach": -1})
+    p = cli("run", "cases/naca0012_steady", "--set", "flow.mach=-1")
+    assert p.returncode == 1
+    assert p.stderr.strip() == "stillgrid: error: " + str(e.value)
+    assert isinstance(e.value, ValueError)
+
+
+def test_flutter_bad_list_is_an_input_error(root, tmp_path):
+    with pytest.raises(stillgrid.InputError, match="--vf"):
+        stillgrid.flutter("cases/agard445", "0.3,abc", output=str(tmp_path))
+
+
+def test_wall_motion_of_the_wrong_shape(root):
+    s = stillgrid.Session("cases/naca0012_steady", SMALL_AIRFOIL)
+    with pytest.raises(stillgrid.InputError, match="couple"):
+        s.set_wall_motion(np.zeros((1, 3)), np.zeros((1, 3)))
+    s.couple()
+    n = len(s.wall_nodes())
+    with pytest.raises(stillgrid.InputError, match=f"wall of {n} nodes"):
+        s.set_wall_motion(np.zeros((n - 1, 3)), np.zeros((n - 1, 3)))
+    with pytest.raises(stillgrid.InputError, match="shape"):
+        s.set_wall_motion(np.zeros(n), np.zeros(n))
