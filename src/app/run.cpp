@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "driver/session.hpp"
 #include "io/case_setup.hpp"
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
@@ -159,39 +160,21 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
   return r;
 }
 
-// The structure of an aeroelastic case and its coupling to the wall: made before the steady
-// stage, so that bad modal data is reported before any flow is computed.
-struct Aeroelastic {
-  AeroelasticSetup setup;
-  coupling::ModalWall wall;
-};
-
-std::unique_ptr<Aeroelastic> make_coupling(const CaseConfig& c, const Grid& grid,
-                                           const Level& fine) {
-  AeroelasticSetup ae = make_aeroelastic(c);
-  coupling::ModalWall wall = make_modal_wall(c, ae, grid, fine);
-  return std::make_unique<Aeroelastic>(Aeroelastic{std::move(ae), std::move(wall)});
-}
-
-// The unsteady stage, from the steady flow or from `resume`; `save` writes a checkpoint. Returns
-// 0, or 128 + the signal that stopped it. `coupled` is the structure of an aeroelastic case.
-int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
-                 const ReferenceValues& ref, Multigrid& mg, Aeroelastic* coupled,
-                 const std::string& out, bool quiet, const UnsteadyState* resume,
+// The unsteady stage of the session's case, from the steady flow or from `resume`; `save` writes
+// a checkpoint. Returns 0, or 128 + the signal that stopped it. An aeroelastic case's modal
+// structure moves the wall (the session's), with the step and the number of steps of its flutter
+// parameters.
+int run_unsteady(driver::Session& session, const std::string& out, bool quiet,
+                 const UnsteadyState* resume,
                  const std::function<void(const UnsteadySolver&)>& save, nlohmann::json& s) {
-  const PrescribedMotion motion = make_motion(c, fp);
-  UnsteadyParams up = c.time.params;
-  // An aeroelastic case: the modal structure moves the wall; the time step and the number of
-  // steps follow from the flutter parameters.
-  const bool aero = coupled != nullptr;
-  const AeroelasticSetup* ae = aero ? &coupled->setup : nullptr;
-  coupling::ModalWall* wall = aero ? &coupled->wall : nullptr;
-  if (aero) {
-    up.dt = ae->dt();
-    up.max_steps = ae->steps;
-  }
-  UnsteadySolver solver = aero ? UnsteadySolver(mg, grid, fp, ref, *wall, up)
-                               : UnsteadySolver(mg, grid, fp, ref, motion, up);
+  const CaseConfig& c = session.config();
+  const FlowParams& fp = session.flow();
+  const bool aero = session.aeroelastic();
+  const AeroelasticSetup* ae = aero ? &session.aeroelastic_setup() : nullptr;
+  const coupling::ModalWall* wall = aero ? &session.modal_wall() : nullptr;
+  session.start_unsteady();
+  UnsteadySolver& solver = session.unsteady();
+  const UnsteadyParams& up = solver.params();
   if (resume) solver.restore_state(*resume);
   const std::vector<std::string> columns = aero ? wall->record_names() : std::vector<std::string>{};
   const double unit_s = aero ? ae->scales.time() : 0;
@@ -360,13 +343,13 @@ int run_case(const RunOptions& o) {
     ck = read_checkpoint(ckpath);  // before the grid is built: a bad checkpoint fails at once
   }
   prepare_output_dir(out);
-  std::string source;
-  const Grid grid = make_case_grid(c, &source);
-  const FlowParams fp = make_flow_params(c);
-  const ReferenceValues ref = make_reference(c);
-
-  Multigrid mg(grid, source, fp, c.rk, make_multigrid_params(c));
-  mg.set_reference(ref);
+  // The grid, the solver and an aeroelastic case's structure (built before a restart touches the
+  // directory and before any flow is computed, so that bad modal data stops the run at once).
+  driver::Session session(c);
+  const Grid& grid = session.grid();
+  const FlowParams& fp = session.flow();
+  const ReferenceValues& ref = session.reference();
+  Multigrid& mg = session.multigrid();
   if (!o.quiet)
     fmt::print(
         "stillgrid: case {} — {} blocks, {} cells, M = {}, alpha = {} deg, {} level(s), "
@@ -374,9 +357,6 @@ int run_case(const RunOptions& o) {
         c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
         par::threads());
 
-  // Before a restart touches the directory, and before any flow is computed.
-  const std::unique_ptr<Aeroelastic> coupled =
-      c.aeroelastic.enabled ? make_coupling(c, grid, mg.fine()) : nullptr;
   const std::string settings = restart_settings(c);
   const std::uint64_t grid_hash = grid_fingerprint(grid);
   std::string saved;  // what the last checkpoint holds ("cycle 40", "step 7")
@@ -477,8 +457,7 @@ int run_case(const RunOptions& o) {
   if (code != 3 && !stopped && c.time.enabled) {
     try {
       code = run_unsteady(
-          c, grid, fp, ref, mg, coupled.get(), out, o.quiet,
-          ck && ck->unsteady ? &ck->state : nullptr,
+          session, out, o.quiet, ck && ck->unsteady ? &ck->state : nullptr,
           [&](const UnsteadySolver& us) { save(res, &us); }, s);
       if (code > 128) stopped = code - 128;
     } catch (const DivergenceError& e) {

@@ -58,7 +58,9 @@ class Session::ExternalWall final : public CoupledStructure {
 };
 
 Session::Session(const std::string& case_path, const std::vector<std::string>& overrides)
-    : c_(load_case(case_path, overrides)) {
+    : Session(load_case(case_path, overrides)) {}
+
+Session::Session(CaseConfig c) : c_(std::move(c)) {
   std::string source;
   grid_ = make_case_grid(c_, &source);
   fp_ = make_flow_params(c_);
@@ -119,6 +121,11 @@ void Session::start_unsteady(real dt) {
     us_ = std::make_unique<UnsteadySolver>(*mg_, grid_, fp_, ref_, *modal_, up);
   else
     us_ = std::make_unique<UnsteadySolver>(*mg_, grid_, fp_, ref_, make_motion(c_, fp_), up);
+}
+
+UnsteadySolver& Session::unsteady() {
+  if (!us_) input_error("the unsteady stage has not begun (start_unsteady)");
+  return *us_;
 }
 
 StepRecord Session::step() {

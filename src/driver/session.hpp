@@ -37,6 +37,7 @@ class Session {
  public:
   // InputError for a bad case, as `stillgrid run` gives it.
   explicit Session(const std::string& case_path, const std::vector<std::string>& overrides = {});
+  explicit Session(CaseConfig c);  // a case already loaded
   ~Session();
 
   const CaseConfig& config() const { return c_; }
@@ -72,6 +73,7 @@ class Session {
   // aeroelastic case: from its flutter parameters; else the period over time.steps_per_period).
   void start_unsteady(real dt = 0);
   bool unsteady_started() const { return bool(us_); }
+  UnsteadySolver& unsteady();  // after start_unsteady
   // One physical step with all its inner cycles (the stage begins with the case's own step if it
   // has not); InputError once the case's run is complete.
   StepRecord step();

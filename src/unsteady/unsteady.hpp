@@ -118,6 +118,7 @@ class UnsteadySolver {
                  CoupledStructure& structure, const UnsteadyParams& up);
 
   real dt() const { return dt_; }
+  const UnsteadyParams& params() const { return up_; }  // as the run uses them (dt, max_steps)
   // The grid at the last completed step (the moved grid, or the fixed one with transpiration).
   const Grid& current_grid() const { return current_; }
   // Advances one physical step; returns its record (run() keeps the records, step() does not).
