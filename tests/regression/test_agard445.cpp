@@ -74,23 +74,19 @@ void expect_stored(const std::vector<real>& xi, const real (&stored)[4], const c
 
 }  // namespace
 
-// Stored from this test at commit 971fbb8 (2026-12-15, the grid with the tip closed within the
-// semispan, CFL 5), reproduced to 10 digits at f6c782a (2026-12-17): the two methods agree on xi_1
-// to 0.11 %. One test for both methods, so the steady start is computed once.
-TEST(Agard445, ThreeCoupledStepsOfBothMethods) {
+// Reference modes: stored from this test at commit 971fbb8 (2026-12-15, the grid with the tip
+// closed within the semispan, CFL 5), reproduced to 10 digits at f6c782a (2026-12-17): the two
+// methods agree on xi_1 to 0.11 %. Built-in plate modes (aeroelastic.modes = "plate": a 40 x 40
+// MITC4 plate of the AGARD 445.6 planform, docs/structure.md), transpiration, stored from this
+// test at f6c782a: a coupled regression that does not rest on the reference modes. One test, so
+// that the steady start is computed once (ctest runs each test in its own process).
+TEST(Agard445, ThreeCoupledStepsOfBothMethodsAndThePlateModes) {
   const real tr[4] = {4.6411133433e-05, -4.4942675421e-07, -1.9506906678e-07, 4.0767073723e-08};
   const real mg[4] = {4.6461708234e-05, -5.6577658905e-07, -1.6018825664e-07, 4.5694123202e-08};
+  const real plate[4] = {4.6376536742e-05, 4.3403058168e-07, -1.4115791721e-07, 4.1537125790e-08};
   expect_stored(three_steps(WallMethod::Transpiration, start().c), tr, "transpiration");
   expect_stored(three_steps(WallMethod::MovingGrid, start().c), mg, "moving grid");
-}
-
-// The same three steps with the built-in plate modes (aeroelastic.modes = "plate": a 40 x 40
-// MITC4 plate of the AGARD 445.6 planform, docs/structure.md), so that a clone without the
-// reference modes still runs a coupled regression. Stored from this test at commit f6c782a
-// (2026-12-17), transpiration.
-TEST(Agard445, ThreeCoupledStepsWithThePlateModes) {
-  const CaseConfig plate =
+  const CaseConfig plate_case =
       load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445", {"aeroelastic.modes=plate"});
-  const real tr[4] = {4.6376536742e-05, 4.3403058168e-07, -1.4115791721e-07, 4.1537125790e-08};
-  expect_stored(three_steps(WallMethod::Transpiration, plate), tr, "plate modes");
+  expect_stored(three_steps(WallMethod::Transpiration, plate_case), plate, "plate modes");
 }
