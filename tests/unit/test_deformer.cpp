@@ -131,7 +131,9 @@ PrescribedMotion mode_motion(const std::string& mode, real amp) {
 
 TEST(Deformer, CGridCamberAndBendingModes) {
   // Stated amplitudes: a₀ = 0.05 chord for camber (the trailing edge moves 0.033 chord) and 0.1
-  // for bending (the trailing edge moves 0.042 chord).
+  // for bending (the trailing edge moves 0.042 chord). The smallest volume ratio falls linearly
+  // with a₀ (measured: 0.91, 0.82, 0.64, 0.27, −0.46 for camber at a₀ = 0.05 … 0.8; 0.50 and
+  // 0.0007 for bending at 1.6 and 3.2): cells fold near a₀ = 0.55 (camber) and 3.2 (bending).
   const Grid base = gridgen::make_airfoil_cgrid(small_cgrid());
   for (const auto& [mode, amp] : {std::pair{"camber", 0.05}, std::pair{"bending", 0.1}}) {
     const PrescribedMotion m = mode_motion(mode, amp);
@@ -151,7 +153,8 @@ TEST(Deformer, CGridCamberAndBendingModes) {
 TEST(Deformer, WingGridAgardModes) {
   // The case's wing grid (80 × 16 × 24 cells) and the Yates modes of data/agard445_modes through
   // the coupling's thin-plate spline: each mode alone at the stated amplitude, its largest wall
-  // displacement 0.1 root chord (56 mm; a flutter run moves the tip by millimetres).
+  // displacement 0.1 root chord (56 mm; a flutter run moves the tip by millimetres). Measured at
+  // 2, 4, 8 and 16 times that, the first cells fold with mode 2 near 0.69 m (12 times).
   const CaseConfig c = load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/agard445");
   const Grid base = make_case_grid(c);
   const AeroelasticSetup ae = make_aeroelastic(c);
