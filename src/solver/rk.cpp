@@ -157,9 +157,12 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
 }
 
 void check_state(const Level& lv, const Gas& gas) {
+  // One NaN spreads along every smoothing line and through the transfers within a cycle, so the
+  // first bad cell in storage order need not be where the breakdown began: the count says so.
   for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
     const FlowBlock& b = lv.blocks[ib];
     const Layout& L = b.lay();
+    long bad = 0, first = -1;
     for (int k = 0; k < L.n.k; ++k)
       for (int j = 0; j < L.n.j; ++j)
         for (int i = 0; i < L.n.i; ++i) {
@@ -167,12 +170,18 @@ void check_state(const Level& lv, const Gas& gas) {
           const State w = b.W.at(c);
           const real rho = w.density(), p = pressure(w, gas);
           if (std::isfinite(rho) && std::isfinite(p) && rho > 0 && p > 0) continue;
-          const Vec3 x = b.geo.centre[b.interior_index(i, j, k)];
-          throw DivergenceError(fmt::format(
-              "solution diverged: block {} cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) has "
-              "density {:.4g} and pressure {:.4g}",
-              ib + 1, i, j, k, x.x, x.y, x.z, rho, p));
+          if (bad++ == 0) first = c;
         }
+    if (bad == 0) continue;
+    const Index3 ci = L.cell(first);
+    const State w = b.W.at(first);
+    const Vec3 x = b.geo.centre[b.interior_index(ci.i, ci.j, ci.k)];
+    const long cells = long(L.n.i) * L.n.j * L.n.k;
+    throw DivergenceError(fmt::format(
+        "solution diverged: block {} cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) has density "
+        "{:.4g} and pressure {:.4g} ({} of the block's {} cells are non-physical{})",
+        ib + 1, ci.i, ci.j, ci.k, x.x, x.y, x.z, w.density(), pressure(w, gas), bad, cells,
+        bad > 1 ? "; this is the first in storage order, not necessarily where it began" : ""));
   }
 }
 

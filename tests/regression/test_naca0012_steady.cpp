@@ -17,6 +17,8 @@ struct Outcome {
   Forces forces;
 };
 
+// The case as `stillgrid run` runs it: the full-multigrid start when the case asks for one, then
+// the cycles.
 Outcome run_case(const std::vector<std::string>& overrides) {
   const CaseConfig c = load_case(STILLGRID_SOURCE_DIR "/cases/naca0012_steady", overrides);
   std::string src;
@@ -25,8 +27,10 @@ Outcome run_case(const std::vector<std::string>& overrides) {
   Multigrid mg(g, src, fp, c.rk, make_multigrid_params(c));
   mg.set_reference(make_reference(c));
   Outcome r;
-  r.result = run_steady(
-      mg.fine(), fp, make_reference(c), c.steady, [&] { return mg.cycle(); }, nullptr);
+  if (c.multigrid.fmg_cycles > 0)
+    r.result.first_residual = mg.full_multigrid_start(c.multigrid.fmg_cycles);
+  run_steady(
+      r.result, mg.fine(), fp, make_reference(c), c.steady, [&] { return mg.cycle(); }, nullptr);
   r.forces = r.result.history.back().forces;
   return r;
 }
@@ -42,6 +46,18 @@ TEST(Naca0012, NoLiftAtZeroIncidenceOnSymmetricGrid) {
     EXPECT_LT(std::abs(r.forces.CM), 1e-10) << "M = " << mach;
     EXPECT_GT(r.result.drop, 3.0);
   }
+}
+
+// The case's own settings on the finest grid of the family a test can afford (768 x 192, 147 456
+// cells, 7 levels): the first W-cycles stay physical and drop the residual. Without the
+// full-multigrid start (multigrid.fmg_cycles = 0) the impulsive start at the leading edge sends
+// the first W-cycle to negative pressure there on level 1, at every CFL* >= 2.9 (issue 19).
+TEST(Naca0012, DefaultSettingsStartOnFineGrid) {
+  const Outcome r = run_case({"grid.ni=768", "grid.nj=192", "multigrid.levels=7",
+                              "solver.max_cycles=3"});  // throws DivergenceError if it breaks
+  ASSERT_EQ(r.result.cycles, 3);
+  EXPECT_GT(r.result.drop, 2.5);
+  EXPECT_GT(r.forces.CL, 0.3);
 }
 
 // Stored values from `build/stillgrid run cases/naca0012_steady --set grid.ni=96 --set grid.nj=24
