@@ -109,6 +109,23 @@ void UnsteadySolver::set_time_source(bool bdf2) {
   mg_.set_time_terms(bdf2 ? 1.5 / dt_ : 1 / dt_);
 }
 
+void UnsteadySolver::extrapolate_start() {
+  // W^{n+1,0} = 2 W^n − W^{n−1}: the start of the inner iterations is second-order in Δt (the
+  // first-order start W^n is off by Δt ∂W/∂t), so the loads start closer to their converged values.
+  // A cell where the extrapolated state is not physical (ρ or p ≤ 0, a sudden transient) starts
+  // from W^n.
+  for (std::size_t ib = 0; ib < mg_.fine().blocks.size(); ++ib) {
+    FlowBlock& b = mg_.fine().blocks[ib];
+    const Layout& L = b.lay();
+    const Field &wn = Wn_[ib], &wm = Wnm1_[ib];
+    par::for_each(L.interior(), [&](int i, int j, int k) {
+      const long c = L.idx(i, j, k);
+      const State w = 2.0 * wn.at(c) - wm.at(c);
+      b.W.set(c, w.density() > 0 && pressure(w, fp_.gas) > 0 ? w : wn.at(c));
+    });
+  }
+}
+
 void UnsteadySolver::shift_history() {
   grid_n_ = current_;
   std::swap(dV_, dVnext_);
@@ -131,6 +148,7 @@ StepRecord UnsteadySolver::step() {
   rec.time = t;
   rec.alpha_deg = up_.alpha_mean_deg + motion_.pitch(t) * 180 / std::numbers::pi;
   rec.plunge = motion_.plunge(t);
+  if (bdf2) extrapolate_start();
   real first = 0;
   Forces prev;
   for (int it = 1; it <= up_.inner_cycles; ++it) {

@@ -139,6 +139,7 @@ class UnsteadySolver {
   void move_wall(real t, bool bdf2);
   void set_time_source(bool bdf2);
   void shift_history();
+  void extrapolate_start();
 
   Multigrid& mg_;
   Grid base_, current_, grid_n_;  // the grid being solved on (t_{n+1}) and the one at t_n

@@ -32,16 +32,17 @@ StepRecord fourth_step(const std::string& method) {
 // Stored from `build/stillgrid run cases/naca0012_ct5 --set grid.ni=96 --set grid.nj=24
 // --set multigrid.levels=3 --set solver.max_cycles=300 --set time.steps_per_period=24
 // --set time.periods=1 --set time.inner_cycles=15 --set wall.method=<method>` (history.csv, step 4,
-// 2026-12-13). Loads of capped inner iterations: a change of 1e-6 means the scheme changed.
+// 2026-12-17, with the inner iterations started from 2 W^n − W^(n−1)). Loads of capped inner
+// iterations: a change of 1e-6 means the scheme changed.
 TEST(Ct5, MovingGridFirstSteps) {
   const StepRecord r = fourth_step("moving-grid");
   EXPECT_NEAR(r.alpha_deg, 2.18972376, 1e-7);
-  EXPECT_NEAR(r.forces.CL, 0.2865814290, 1e-6);
-  EXPECT_NEAR(r.forces.CM, -0.0094599337, 1e-6);
+  EXPECT_NEAR(r.forces.CL, 0.2866764741, 1e-6);
+  EXPECT_NEAR(r.forces.CM, -0.0095293258, 1e-6);
 }
 
 TEST(Ct5, TranspirationFirstSteps) {
   const StepRecord r = fourth_step("transpiration");
-  EXPECT_NEAR(r.forces.CL, 0.2973908919, 1e-6);
-  EXPECT_NEAR(r.forces.CM, -0.0142609973, 1e-6);
+  EXPECT_NEAR(r.forces.CL, 0.2978559958, 1e-6);
+  EXPECT_NEAR(r.forces.CM, -0.0144660925, 1e-6);
 }
