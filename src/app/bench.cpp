@@ -545,7 +545,8 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
 // multigrid and inner-iteration settings), in one run: from the same partly converged steady
 // flow, `steps` steps of each method with a fixed number of inner W-cycles, so the two differ
 // only by the work outside the cycles (moving grid: new grid, metrics, swept volumes and coarse
-// levels every step; transpiration: the wall arrays).
+// levels every step; transpiration: the wall arrays) and, for transpiration2, by the Taylor term
+// of its wall condition, evaluated inside every fine-level ghost fill.
 nlohmann::json time_unsteady_methods(int steps, int inner) {
   const CaseConfig c = load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/naca0012_ct5");
   const Grid grid = make_case_grid(c);
@@ -562,7 +563,14 @@ nlohmann::json time_unsteady_methods(int steps, int inner) {
                    {"inner_cycles_per_step", inner},
                    {"steps_per_period", c.time.params.steps_per_period}};
   double wcycle = 0;
-  for (auto method : {WallMethod::MovingGrid, WallMethod::Transpiration}) {
+  const auto methods = {WallMethod::MovingGrid, WallMethod::Transpiration,
+                        WallMethod::Transpiration2};
+  auto key_of = [](WallMethod m) {
+    std::string k = wall_method_name(m);
+    std::replace(k.begin(), k.end(), '-', '_');
+    return k;
+  };
+  for (auto method : methods) {
     Multigrid mg = start;
     UnsteadyParams up = c.time.params;
     up.method = method;
@@ -577,7 +585,7 @@ nlohmann::json time_unsteady_methods(int steps, int inner) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = thread_cpu_seconds() - cpu0;
-    const std::string key = method == WallMethod::MovingGrid ? "moving_grid" : "transpiration";
+    const std::string key = key_of(method);
     j[key] = {{"seconds_per_step", wall / steps},
               {"seconds_per_period", wall / steps * up.steps_per_period},
               {"main_thread_cpu_seconds_per_step", cpu / steps}};
@@ -588,9 +596,14 @@ nlohmann::json time_unsteady_methods(int steps, int inner) {
     }
   }
   j["wcycle_seconds"] = wcycle;
-  for (const char* key : {"moving_grid", "transpiration"})
-    j[key]["outside_cycles_seconds_per_step"] =
-        j[key]["seconds_per_step"].get<double>() - inner * wcycle;
+  for (auto method : methods)
+    j[key_of(method)]["outside_cycles_seconds_per_step"] =
+        j[key_of(method)]["seconds_per_step"].get<double>() - inner * wcycle;
+  // The second-order wall's cost against the first-order one, from the same run (CPU time of the
+  // main thread, less noisy than wall time on a shared machine).
+  j["transpiration2_over_transpiration"] =
+      j["transpiration2"]["main_thread_cpu_seconds_per_step"].get<double>() /
+      j["transpiration"]["main_thread_cpu_seconds_per_step"].get<double>();
   j["note"] =
       "same start, same grid and time step, fixed inner W-cycles per step; seconds_per_period = "
       "48 such steps (the case's own inner stop averages about 11 cycles per step for both)";
@@ -742,12 +755,14 @@ int run_bench(const BenchOptions& o) {
     const auto& u = j["unsteady_methods"];
     fmt::print("CT5 ({} cells), {} inner W-cycles per step, {} threads:\n", u["cells"].get<long>(),
                u["inner_cycles_per_step"].get<int>(), all);
-    for (const char* key : {"moving_grid", "transpiration"})
+    for (const char* key : {"moving_grid", "transpiration", "transpiration2"})
       fmt::print(
           "  {:<14} {:7.4f} s per step ({:.4f} s outside the cycles), {:6.2f} s per period\n", key,
           u[key]["seconds_per_step"].get<double>(),
           u[key]["outside_cycles_seconds_per_step"].get<double>(),
           u[key]["seconds_per_period"].get<double>());
+    fmt::print("  transpiration2 / transpiration: {:.3f} (main-thread CPU time per step)\n",
+               u["transpiration2_over_transpiration"].get<double>());
   }
   if (state != "ok") fmt::print(stderr, "stillgrid bench: warning: {}\n", state);
   if (!o.json.empty()) {

@@ -211,15 +211,15 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     fmt::print(
         "aeroelastic: {} method, V_f = {}, mu = {}, U = {:.2f} m/s, rho = {:.5f} kg/m3, "
         "{} modes, dt = {:.4g} s ({:.4g} flow units), {} steps ({} s)\n",
-        up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration", c.aeroelastic.vf,
-        c.aeroelastic.mass_ratio, ae->speed, ae->scales.rho, c.aeroelastic.n_modes, ae->dt_seconds,
-        up.dt, ae->steps, c.aeroelastic.duration);
+        wall_method_name(up.method), c.aeroelastic.vf, c.aeroelastic.mass_ratio, ae->speed,
+        ae->scales.rho, c.aeroelastic.n_modes, ae->dt_seconds, up.dt, ae->steps,
+        c.aeroelastic.duration);
   else if (!quiet)
     fmt::print(
         "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
         "at most {} inner cycles\n",
-        up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration",
-        c.motion.reduced_frequency, up.steps_per_period, solver.dt(), up.periods, up.inner_cycles);
+        wall_method_name(up.method), c.motion.reduced_frequency, up.steps_per_period, solver.dt(),
+        up.periods, up.inner_cycles);
   const int total = aero ? up.max_steps : up.steps_per_period * up.periods;
   // Snapshots at the phases 0°, 90°, 180°, 270° of every period, each overwriting the previous
   // period's, so the files hold the last period run (steps_per_period divisible by 4; otherwise
@@ -292,7 +292,7 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     j["modes_source"] = a.modes;
     s["aeroelastic"] = j;
     s["unsteady"] = true;
-    s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
+    s["wall_method"] = wall_method_name(up.method);
     s["unsteady_wall_seconds"] = r.seconds;
     real inner = 0;
     for (const auto& st : r.steps) inner += st.inner;
@@ -321,7 +321,7 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     if (k - n >= 0)
       worst = std::max(worst, std::abs(r.steps[k].forces.CL - r.steps[k - n].forces.CL));
   s["unsteady"] = true;
-  s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";
+  s["wall_method"] = wall_method_name(up.method);
   s["periods"] = r.periods;
   s["steps"] = r.steps.size();
   s["steps_per_period"] = up.steps_per_period;

@@ -361,9 +361,10 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
   {
     Section s(sub(root, "wall", source), "wall", source);
     std::string method = "moving-grid";
-    s.read_choice("method", method, {"moving-grid", "transpiration"});
-    c.time.params.method =
-        method == "moving-grid" ? WallMethod::MovingGrid : WallMethod::Transpiration;
+    s.read_choice("method", method, {"moving-grid", "transpiration", "transpiration2"});
+    c.time.params.method = method == "moving-grid"     ? WallMethod::MovingGrid
+                           : method == "transpiration" ? WallMethod::Transpiration
+                                                       : WallMethod::Transpiration2;
     s.finish();
   }
   {

@@ -84,6 +84,7 @@ WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
   w.area.resize(base.patches.size());
   w.vbn.resize(base.patches.size());
   w.centre.resize(base.patches.size());
+  w.disp.resize(base.patches.size());
   for (std::size_t p = 0; p < base.patches.size(); ++p) {
     const BoundaryPatch& bp = base.patches[p];
     if (bp.type != BcType::Wall) continue;
@@ -100,7 +101,7 @@ WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
         Index3 n0 = bp.range.begin;
         n0[t1] = ll;
         n0[t2] = mm;
-        Vec3 vel{}, xc{};
+        Vec3 vel{}, xc{}, x0c{}, dte{};
         for (int c = 0; c < 4; ++c) {
           Index3 q = n0;
           q[t1] += c & 1;
@@ -112,8 +113,19 @@ WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
           moved.node(local.i, local.j, local.k) = m.position(x0);
           vel += 0.25 * m.velocity(x0);
           xc += 0.25 * moved.node(local.i, local.j, local.k);
+          x0c += 0.25 * x0;
+          // The second-order wall's displacement is taken relative to the trailing edge (the ends
+          // of the wall's i range at this span station, docs/theory.md §7b).
+          if (d != 0) {
+            Index3 qa = q, qb = q;
+            qa.i = bp.range.begin.i;
+            qb.i = bp.range.end.i;
+            dte += 0.125 * (m.displacement(b.node(qa.i, qa.j, qa.k)) +
+                            m.displacement(b.node(qb.i, qb.j, qb.k)));
+          }
         }
         w.centre[p].push_back(xc);
+        w.disp[p].push_back(xc - x0c - dte);
         const Vec3 S = face_area(moved, d, {0, 0, 0});
         w.area[p].push_back(S);
         w.vbn[p].push_back(dot(vel, (sign / norm(S)) * S));

@@ -23,12 +23,17 @@ struct WallArrays {
   std::vector<std::vector<Vec3>> area;    // per patch (grid order): displaced S' per face, or empty
   std::vector<std::vector<real>> vbn;     // q_b · n (n the inward unit normal of S')
   std::vector<std::vector<Vec3>> centre;  // displaced face centres (loads and moments)
+  std::vector<std::vector<Vec3>> disp;    // second-order wall: face-centre displacement d − d_TE
 };
 
 // Transpiration data at time t for every Wall patch: S' from the displaced face nodes (the same
 // face formula as the grid's metrics, so zero motion gives the grid's own S bit for bit), and the
-// velocity of the material face centre along the displaced inward normal.
+// velocity of the material face centre along the displaced inward normal, and for the
+// second-order wall the displacement of the face centre (the mean of its four nodes') less that
+// of the trailing edge at the same span station (the mean of the nodes at the two ends of the
+// wall's i range, the C-grid convention; docs/theory.md §7b).
 WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m);
+
 inline WallArrays transpiration_wall(const Grid& base, const PrescribedMotion& m, real t) {
   return transpiration_wall(base, motion_at(m, t));
 }

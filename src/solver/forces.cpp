@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "solver/wall_taylor.hpp"
 
 namespace sg {
 
@@ -11,7 +12,8 @@ namespace {
 
 // Calls f(S, p, centre, patch) for every wall face: S the face area vector into the fluid (the
 // grid face, or on a transpiration wall the displaced normal on the mean face area,
-// docs/theory.md §7), p the first interior cell's pressure, from its state (the loads need no
+// docs/theory.md §7), p the first interior cell's pressure (with the second-order wall carried to
+// the displaced wall, §7b), from its state (the loads need no
 // fill_ghosts before them, and a state just restored from a checkpoint gives the same loads).
 template <class F>
 void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
@@ -23,9 +25,16 @@ void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
         const int fi = l + v.nl * m;
-        const Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
-                                         : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
-        f(S, pressure(b.W.at(v.interior(l, m, 1)), gas), bf.centre[fi], bf.name);
+        Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
+                                   : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
+        real p = pressure(b.W.at(v.interior(l, m, 1)), gas);
+        if (!bf.disp.empty()) {
+          // Second-order transpiration: the pressure at the displaced wall, p(P0) + d·∇p, on
+          // the displaced face, |S'| n' (T.11).
+          p += wall_taylor(b, v, l, m, bf.disp[fi], gas).p;
+          S = bf.displaced_area[fi] * bf.normal[fi];
+        }
+        f(S, p, bf.centre[fi], bf.name);
       }
   }
 }

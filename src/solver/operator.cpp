@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "solver/wall_taylor.hpp"
+
 namespace sg {
 
 Primitive freestream(real mach, real alpha_deg, real beta_deg, const Gas& gas) {
@@ -62,7 +64,7 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
       const Vec3 S = b.geo.face(d, v.face(l, m));
       return (v.sign / norm(S)) * S;
     };
-    const bool moving = !bf.vbn.empty();
+    const bool moving = !bf.vbn.empty(), taylor = !bf.disp.empty();
     switch (bf.type) {
       case BcType::Wall:
       case BcType::Symmetry:
@@ -71,7 +73,10 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
           // it is the normal of the displaced wall, imposed on the mean face (DESIGN.md §2).
           const int f = l + v.nl * m;
           const Vec3 n = moving ? bf.normal[f] : inward_normal(l, m);
-          const real vb = moving ? bf.vbn[f] : 0.0;
+          real vb = moving ? bf.vbn[f] : 0.0;
+          // Second-order transpiration: the condition holds at the displaced wall (T.10).
+          if (taylor)
+            vb = bc::displaced_wall_vbn(vb, n, wall_taylor(b, v, l, m, bf.disp[f], fp.gas).q);
           for (int g = 1; g <= NG; ++g)
             b.W.set(v.ghost(l, m, g), bc::mirror_ghost(b.W.at(v.interior(l, m, g)), n, vb));
         });

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "motion/wall_motion.hpp"
+#include "solver/wall_taylor.hpp"
 
 namespace sg {
 
@@ -61,9 +62,10 @@ SurfaceMotion UnsteadySolver::wall_at(real t) const {
 }
 
 void UnsteadySolver::move_wall(real t, bool bdf2) {
-  if (up_.method == WallMethod::Transpiration) {
+  if (up_.method != WallMethod::MovingGrid) {
     const WallArrays w = transpiration_wall(base_, wall_at(t));
     mg_.set_wall_motion(w.area, w.vbn, w.centre);
+    if (up_.method == WallMethod::Transpiration2) set_wall_displacement(mg_.fine(), w.disp, w.area);
     return;
   }
   // Moving grid: metrics at t_{n+1}, face volume rates from the swept volumes,
@@ -294,7 +296,7 @@ void UnsteadySolver::restore_state(const UnsteadyState& s) {
   // A transpiration wall lives in the boundary arrays, not in the state: set it as step n left it
   // (a moving grid's wall is in the nodes restored above). The next step sets it anew; a run
   // restarted at its end takes no step and reports this wall.
-  if (up_.method == WallMethod::Transpiration && n_ > 0) move_wall(n_ * dt_, true);
+  if (up_.method != WallMethod::MovingGrid && n_ > 0) move_wall(n_ * dt_, true);
 }
 
 }  // namespace sg

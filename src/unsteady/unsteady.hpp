@@ -13,7 +13,17 @@
 
 namespace sg {
 
-enum class WallMethod { MovingGrid, Transpiration };
+// The grid moves with the wall; the paper's first-order transpiration wall (T.7); the same with
+// the first-order Taylor term (d·∇) that carries the condition and the loads to the displaced wall
+// (T.10, T.11).
+enum class WallMethod { MovingGrid, Transpiration, Transpiration2 };
+
+// The name of the method in case files and outputs (wall.method).
+inline const char* wall_method_name(WallMethod m) {
+  return m == WallMethod::MovingGrid
+             ? "moving-grid"
+             : (m == WallMethod::Transpiration ? "transpiration" : "transpiration2");
+}
 
 struct UnsteadyParams {
   WallMethod method = WallMethod::MovingGrid;

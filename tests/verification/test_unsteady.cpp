@@ -12,6 +12,7 @@
 #include "gridgen/airfoil.hpp"
 #include "mesh/metrics.hpp"
 #include "motion/wall_motion.hpp"
+#include "solver/wall_taylor.hpp"
 #include "unsteady/unsteady.hpp"
 
 using namespace sg;
@@ -139,10 +140,13 @@ TEST(Transpiration, UniformFlowThroughPlungingWall) {
 
 namespace {
 
-real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w) {
+// Steady C_L with the wall w (none: the grid's own wall), first or second order (§7, §7b).
+real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w,
+               bool second_order = false) {
   RkParams rk;
   Multigrid mg(g, "c", fp, rk, {3, 2});
   if (w) mg.set_wall_motion(w->area, w->vbn, w->centre);
+  if (w && second_order) set_wall_displacement(mg.fine(), w->disp, w->area);
   SteadyParams sp;
   sp.max_cycles = 400;
   sp.residual_drop = 10;
@@ -303,4 +307,40 @@ TEST(Loads, GeneralisedForcesOfRigidFieldsAreForceAndMoment) {
   EXPECT_NEAR(Q[0], f.force.y, 1e-13);
   EXPECT_NEAR(Q[1], f.moment.z, 1e-13);
   EXPECT_GT(std::abs(f.force.y), 1e-3);
+}
+
+TEST(Transpiration2, RotationErrorBelowFirstOrderWall) {
+  // The rotation study of RotationAgainstExactRotation with the second-order wall (T.10, T.11):
+  // (d·∇)q in the condition and d·∇p in the loads, d taken relative to the trailing edge. Measured
+  // on this grid (docs/validation.md §2): the C_L error falls from about 5 % of the lift
+  // increment to under 2 % for NACA 0012, but it stays first order in Δα (the observed order is
+  // printed): what is left is of the size of the grid's own error near the sharp trailing edge,
+  // not O(Δα²). These bounds guard the reduction; without the Taylor term the second-order wall
+  // is the first-order one and they fail.
+  gridgen::CGridSpec spec = small_cgrid();
+  spec.airfoil = "0012";
+  const Grid base = gridgen::make_airfoil_cgrid(spec);
+  FlowParams fp;
+  fp.inf = freestream(0.5, 1.0, 0, fp.gas);
+  const real cl0 = steady_cl(base, fp, nullptr);
+  std::vector<real> e1, e2;
+  for (real deg : {0.5, 1.0}) {
+    PrescribedMotion m;
+    m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0 (to round-off)
+    m.pitch_amp = deg * std::numbers::pi / 180;
+    const WallArrays w = transpiration_wall(base, m, 1.0);
+    FlowParams turned = fp;
+    turned.inf = freestream(0.5, 1.0 + deg, 0, fp.gas);
+    const real exact = steady_cl(base, turned, nullptr);
+    e1.push_back((steady_cl(base, fp, &w) - exact) / (exact - cl0));
+    e2.push_back((steady_cl(base, fp, &w, true) - exact) / (exact - cl0));
+    std::printf("NACA 0012, %.1f deg: relative C_L error %.5f first order, %.5f second order\n",
+                deg, e1.back(), e2.back());
+  }
+  std::printf("observed order in the rotation: %.2f first order, %.2f second order\n",
+              1 + std::log2(e1[1] / e1[0]), 1 + std::log2(e2[1] / e2[0]));
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_LT(std::abs(e2[k]), 0.025);
+    EXPECT_LT(std::abs(e2[k]), 0.45 * std::abs(e1[k]));
+  }
 }
