@@ -1,5 +1,7 @@
 #include "solver/wall_taylor.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 
 namespace sg {
@@ -57,7 +59,11 @@ bc::WallPrimitive wall_taylor(const FlowBlock& b, const FaceView& v, int l, int 
   // No variation across a direction without neighbours: any direction out of the plane of the
   // other two, with a zero difference.
   if (missing >= 0) e[missing] = cross(e[(missing + 1) % 3], e[(missing + 2) % 3]);
-  const Vec3 w = bc::directional_weights(e[0], e[1], e[2], d);
+  Vec3 w = bc::directional_weights(e[0], e[1], e[2], d);
+  // The extrapolation reaches at most one cell along each grid line: beyond that the condition
+  // is an extrapolation with a gain above one and the pseudo-time iteration diverges
+  // (docs/theory.md §7b).
+  for (int a = 0; a < 3; ++a) w[a] = std::clamp(w[a], real(-1), real(1));
   bc::WallPrimitive r;
   for (int a = 0; a < 3; ++a) {
     r.q += w[a] * dp[a].q;

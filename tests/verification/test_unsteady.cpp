@@ -314,9 +314,9 @@ TEST(Transpiration2, RotationErrorBelowFirstOrderWall) {
   // (d·∇)q in the condition and d·∇p in the loads, d taken relative to the trailing edge. Measured
   // on this grid (docs/validation.md §2): the C_L error falls from about 5 % of the lift
   // increment to under 2 % for NACA 0012, but it stays first order in Δα (the observed order is
-  // printed): what is left is of the size of the grid's own error near the sharp trailing edge,
-  // not O(Δα²). These bounds guard the reduction; without the Taylor term the second-order wall
-  // is the first-order one and they fail.
+  // printed), and for NACA 0004 it is worse than the first-order wall's (−2.4 % at 0.5°, not
+  // asserted here): what is left is not O(Δα²). These bounds guard the 0012 reduction; with the
+  // Taylor term of the condition removed by hand the error is −3.5 % and they fail.
   gridgen::CGridSpec spec = small_cgrid();
   spec.airfoil = "0012";
   const Grid base = gridgen::make_airfoil_cgrid(spec);
