@@ -17,7 +17,7 @@
 
 #include "core/error.hpp"
 #include "fuzz_util.hpp"
-#include "structure/interpolation.hpp"
+#include "modal_use.hpp"
 #include "structure/modal.hpp"
 
 namespace {
@@ -70,17 +70,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     sg::fuzz::report("read_modal", e);
     return 0;
   }
-  try {
-    const sg::structure::ModalModel cfd = sg::structure::to_frame(model, sg::structure::kFileToCfd);
-    sg::structure::check_modal(cfd, "fuzz");
-    // Planform points in the CFD frame (x streamwise, z spanwise), the plane of the run's spline.
-    const std::vector<sg::Vec3> targets = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}, {0.5, 0.1, 0.5}};
-    sg::structure::TpsOptions tps;
-    tps.plane_axes = {0, 2};
-    sg::structure::interpolate_modes(cfd, targets, tps);
-    sg::fuzz::report_ok("interpolate_modes");
-  } catch (const sg::InputError& e) {
-    sg::fuzz::report("interpolate_modes", e);
-  }
+  sg::fuzz::use_modal_model(model);
   return 0;
 }
