@@ -14,7 +14,7 @@ FUZZ_PACKAGES = clang libclang-rt-14-dev
 SANITIZER_ENV = ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
                 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
-.PHONY: deps deps-fuzz build check demo validate bench sanitize fuzz clean format
+.PHONY: deps deps-fuzz configure build check demo validate bench sanitize fuzz clean format
 
 # $(call install_missing,<packages>): installs those of the Debian packages that are missing.
 define install_missing
@@ -30,14 +30,18 @@ endef
 deps:
 	$(call install_missing,$(PACKAGES))
 
-build: deps
+configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > /dev/null
+
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 check: build
 	cd $(BUILD) && ctest -LE validation --output-on-failure -j $(JOBS)
 
-demo: build
+# Only the executable (not the tests and the benchmarks), so that a new user sees a result sooner.
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target stillgrid
 	./$(BUILD)/stillgrid run cases/naca0012_steady --output results/naca0012_steady
 	$(PYTHON) scripts/plot_steady.py results/naca0012_steady
 

@@ -278,5 +278,32 @@ TEST(Config, AeroelasticModalDataErrors) {
   EXPECT_EQ(ae.model.modes.size(), 4u);
 }
 
+TEST(Config, AeroelasticNastranModes) {
+  // NASTRAN modes need the GRID points; a modal directory takes none; both give the same model.
+  const std::string base = "[grid]\ntype = \"wing\"\n[time]\ninner_cycles = 10\n[aeroelastic]\n";
+  const CaseConfig no_nodes =
+      parse_case(base + "modes = \"@data/agard445_nastran/modes.f06\"\n", "case.toml");
+  EXPECT_EQ(error_of([&] { make_aeroelastic(no_nodes); }),
+            "case.toml: aeroelastic.modes = @data/agard445_nastran/modes.f06 (NASTRAN modes) needs "
+            "aeroelastic.nodes: the bulk data file with the GRID cards, or a nodes.csv coordinates "
+            "table");
+  const CaseConfig extra =
+      parse_case(base + "modes = \"@data/agard445_modes\"\nnodes = \"model.bdf\"\n", "case.toml");
+  EXPECT_EQ(error_of([&] { make_aeroelastic(extra); }),
+            "case.toml: aeroelastic.nodes = model.bdf: only NASTRAN modes (a .f06 or .pch file) "
+            "take it; the modal directory @data/agard445_modes has its own nodes.csv");
+  const CaseConfig f06 = parse_case(base +
+                                        "modes = \"@data/agard445_nastran/modes.f06\"\n"
+                                        "nodes = \"@data/agard445_nastran/model.bdf\"\n",
+                                    "case.toml");
+  const CaseConfig dir = parse_case(base + "modes = \"@data/agard445_modes\"\n", "case.toml");
+  const AeroelasticSetup a = make_aeroelastic(f06), b = make_aeroelastic(dir);
+  ASSERT_EQ(a.model.modes.size(), b.model.modes.size());
+  for (std::size_t k = 0; k < a.model.modes.size(); ++k) {
+    EXPECT_EQ(a.model.modes[k].freq_hz, b.model.modes[k].freq_hz);
+    EXPECT_EQ(a.model.modes[k].shape.back().y, b.model.modes[k].shape.back().y);
+  }
+}
+
 }  // namespace
 }  // namespace sg
