@@ -9,6 +9,7 @@
 #include "gridgen/wing.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
+#include "io/conditions.hpp"
 #include "solver/operator.hpp"
 #include "structure/plate.hpp"
 
@@ -156,13 +157,7 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
       }
     model = structure::agard445_modal_model(spec, nodes);
   } else {
-    std::string dir = a.modes;
-    const std::string tag = "@data/";
-    if (dir.rfind(tag, 0) == 0)
-      dir = std::string(STILLGRID_DATA_DIR) + "/" + dir.substr(tag.size());
-    else if (!std::filesystem::path(dir).is_absolute())
-      dir = (std::filesystem::path(c.file).parent_path() / dir).string();
-    model = structure::read_modal(dir);
+    model = structure::read_modal(resolve_case_path(a.modes, c.file));
   }
   if (int(model.modes.size()) < a.n_modes)
     input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes, a.modes,

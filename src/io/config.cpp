@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/conditions.hpp"
 
 namespace sg {
 
@@ -277,8 +278,10 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.finish();
   }
   read_grid(root, c.grid, source);
+  bool mach_given = false;  // aeroelastic.condition sets it
   {
     Section s(sub(root, "flow", source), "flow", source);
+    mach_given = s.has("mach");
     s.read("mach", c.flow.mach, 0.01, 10.0);
     s.read("alpha_deg", c.flow.alpha_deg, -90.0, 90.0);
     s.read("beta_deg", c.flow.beta_deg, -90.0, 90.0);
@@ -399,9 +402,46 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     s.read("steps_per_cycle", a.steps_per_cycle, 4, 100000);
     s.read("duration", a.duration, 1e-9, 1e6);
     s.read("identify_from", a.identify_from, 0.0, 0.9);
+    s.read("conditions", a.conditions);
+    s.read("condition", a.condition, 0.0, 10.0);
+    s.read("pulse_mode", a.pulse_mode, 0, 100);
+    s.read("pulse_amplitude", a.pulse_amplitude, -1e3, 1e3);
+    s.read("pulse_width", a.pulse_width, 0.0, 1e3);
+    const bool mu_given = s.has("mass_ratio");
     s.finish();
+    if (a.condition > 0) {
+      // One row of the conditions table: the Mach number and mass ratio of a test point; its
+      // density must be the one the flutter parameters give, ρ∞ = (ρμ)/μ.
+      if (a.conditions.empty())
+        input_error("{}: aeroelastic.condition = {} needs aeroelastic.conditions (the table)",
+                    source, a.condition);
+      for (auto [given, key] :
+           {std::pair{mach_given, "flow.mach"}, std::pair{mu_given, "aeroelastic.mass_ratio"}})
+        if (given)
+          input_error(
+              "{}: {} is given together with aeroelastic.condition = {}, which sets it from {}; "
+              "give one of them (aeroelastic.condition = 0: no table row)",
+              source, key, a.condition, a.conditions);
+      const std::string table = resolve_case_path(a.conditions, source);
+      const FlutterCondition row =
+          find_condition(read_flutter_conditions(table), a.condition, a.conditions,
+                         fmt::format("{}: aeroelastic.condition", source));
+      if (row.density && std::abs(*row.density * row.mass_ratio - a.rho_mu) > 1e-3 * a.rho_mu)
+        input_error(
+            "{}: aeroelastic.condition = {}: the table {} gives rho mu = {} * {} = {:.4f} "
+            "kg/m3, but aeroelastic.rho_mu = {}",
+            source, a.condition, a.conditions, *row.density, row.mass_ratio,
+            *row.density * row.mass_ratio, a.rho_mu);
+      c.flow.mach = row.mach;
+      a.mass_ratio = row.mass_ratio;
+      c.resolved["flow.mach"] = fmt::format("{}", c.flow.mach);
+      c.resolved["aeroelastic.mass_ratio"] = fmt::format("{}", a.mass_ratio);
+    }
     if (a.enabled && !c.time.enabled)
       input_error("{}: [aeroelastic] needs a [time] section (inner iterations)", source);
+    if (a.enabled && a.pulse_mode > a.n_modes)
+      input_error("{}: aeroelastic.pulse_mode = {}: expected at most aeroelastic.n_modes = {}",
+                  source, a.pulse_mode, a.n_modes);
     if (a.enabled && a.initial_mode > a.n_modes)
       input_error("{}: aeroelastic.initial_mode = {}: expected at most aeroelastic.n_modes = {}",
                   source, a.initial_mode, a.n_modes);

@@ -103,6 +103,12 @@ struct AeroelasticConfig {
   int steps_per_cycle = 40;          // physical steps per 2π/ω_α
   double duration = 0.25;            // simulated time [s]
   double identify_from = 0.3;        // fraction of the record skipped before identification
+  std::string conditions;            // a table of test points (io/conditions.hpp), "@data/..."
+  double condition = 0;              // its row (Mach number): sets flow.mach and mass_ratio
+  int pulse_mode = 0;                // > 0: that mode is forced through a Gaussian pulse (the
+                                     // reduced-order model's runs), the others held at zero
+  double pulse_amplitude = 1e-4;     // its peak ξ
+  double pulse_width = 0;            // its σ [s]; 0: three time steps
 };
 
 struct CaseConfig {
