@@ -1,5 +1,7 @@
 #include "app/flutter.hpp"
 
+#include "app/sweep.hpp"
+
 #include "app/shell.hpp"
 #include "app/signals.hpp"
 
@@ -28,6 +30,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "io/config.hpp"
 #include "io/files.hpp"
 
 extern char** environ;
@@ -163,6 +166,7 @@ FlutterRun classify_run(double vf, int exit_code, const nlohmann::json& summary)
                   : std::string("summary.json has no aeroelastic.vf"));
   r.damping = finite_number(ae, "damping");
   if (!r.damping) return fail("summary.json has no finite aeroelastic.damping");
+  r.damping_scatter = finite_number(ae, "damping_scatter");
   r.freq_hz = finite_number(ae, "freq_hz");
   r.freq_ratio = finite_number(ae, "freq_ratio");
   r.status = exit_code == 0 ? RunStatus::Ok : RunStatus::NotConverged;
@@ -362,11 +366,23 @@ std::string child_error_line(const std::string& text) {
 
 // ---- the command line --------------------------------------------------------------------------
 
+void add_search_options(CLI::App& f, SearchOptions& s, std::vector<double>& range) {
+  f.add_option("--start", s.start, "search: the first V_f (default: the case's aeroelastic.vf)");
+  f.add_option("--range", range, "search: the V_f range searched, low,high (default 0.1,1.0)")
+      ->expected(2)
+      ->delimiter(',');
+  f.add_option("--tol", s.tol, "search: relative tolerance on V_f (default 0.005)");
+  f.add_option("--max-runs", s.max_runs, "search: most runs per flutter point (default 16)");
+}
+
 CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv) {
   auto* f = app.add_subcommand(
       "flutter", "flutter sweep: one aeroelastic run per speed index V_f, damping zero crossing");
   f->add_option("case", o.case_path, "case directory or file")->required();
-  f->add_option("--vf", o.vf, "speed indices V_f = U/(b w_a sqrt(mu)), comma-separated");
+  f->add_option("--vf", o.vf,
+                "speed indices V_f = U/(b w_a sqrt(mu)), comma-separated (without: the automatic "
+                "search for the zero of the damping)");
+  add_search_options(*f, o.search, o.range);
   f->add_option("--output,-o", o.output, "sweep directory (default results/flutter_<case>)");
   f->add_option("--jobs,-j", o.jobs,
                 "parallel runs (default: one per V_f up to the core count, or cores / "
@@ -391,17 +407,21 @@ extern "C" void on_flutter_signal(int sig) {
   g_flutter_signals.fetch_add(1);
 }
 
-class SweepSignals {
- public:
-  // The counters are cleared before the handler is installed.
-  SweepSignals() : scope_((g_flutter_signal = 0, g_flutter_signals = 0, on_flutter_signal), 0) {}
+}  // namespace
 
- private:
-  SignalScope scope_;
-};
+// The counters are cleared before the handler is installed.
+SweepSignals::SweepSignals()
+    : scope_((g_flutter_signal = 0, g_flutter_signals = 0, on_flutter_signal), 0) {}
+int SweepSignals::signal() {
+  return g_flutter_signals.load() > 0 ? g_flutter_signal.load() : 0;
+}
+
+namespace {
 
 // What the sweep records in a run directory when the run ends: its V_f, exit code and identity.
 constexpr const char* kRecordFile = "sweep_run.json";
+
+}  // namespace
 
 int available_cores() {
   cpu_set_t set;
@@ -417,6 +437,8 @@ int omp_threads_env() {
   const long n = std::strtol(e, &end, 10);
   return end != e && n > 0 && n < 100000 ? int(n) : 0;
 }
+
+namespace {
 
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
@@ -452,6 +474,8 @@ std::string run_identity(const FlutterOptions& o, const std::string& exe) {
                      std::hash<std::string>{}(sets), size, stamp);
 }
 
+}  // namespace
+
 std::string clock_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = std::lround(s);
@@ -459,6 +483,8 @@ std::string clock_text(double s) {
   if (t < 3600) return fmt::format("{}m{:02d}s", t / 60, t % 60);
   return fmt::format("{}h{:02d}m", t / 3600, (t / 60) % 60);
 }
+
+namespace {
 
 // A child `stillgrid run`: its stdout through a pipe (progress), its stderr to a log file.
 struct Child {
@@ -522,10 +548,11 @@ void spawn(Child& c, const std::vector<std::string>& args, const std::vector<std
 // One line per V_f: redrawn in place on a terminal, else printed at start, per 10% and at the end.
 class Progress {
  public:
-  Progress(const std::vector<double>& vf, bool tty) : vf_(vf), text_(vf.size()), tty_(tty) {}
+  Progress(const std::vector<double>& vf, bool tty, std::string prefix = "")
+      : vf_(vf), text_(vf.size()), tty_(tty), prefix_(std::move(prefix)) {}
   void set(std::size_t k, std::string text, bool print_now) {
     text_[k] = std::move(text);
-    if (!tty_ && print_now) fmt::print("V_f {:.4f}: {}\n", vf_[k], text_[k]);
+    if (!tty_ && print_now) fmt::print("{}V_f {:.4f}: {}\n", prefix_, vf_[k], text_[k]);
     if (!tty_) std::fflush(stdout);
   }
   void draw(bool force = false) {
@@ -536,7 +563,7 @@ class Progress {
     std::string out;
     if (drawn_) out += fmt::format("\x1b[{}A", vf_.size());
     for (std::size_t k = 0; k < vf_.size(); ++k)
-      out += fmt::format("\r\x1b[KV_f {:.4f}: {}\n", vf_[k], text_[k].substr(0, 66));
+      out += fmt::format("\r\x1b[K{}V_f {:.4f}: {}\n", prefix_, vf_[k], text_[k].substr(0, 66));
     fmt::print("{}", out);
     std::fflush(stdout);
     drawn_ = true;
@@ -546,6 +573,7 @@ class Progress {
   std::vector<double> vf_;
   std::vector<std::string> text_;
   bool tty_;
+  std::string prefix_;
   bool drawn_ = false;
   Clock::time_point last_{};
 };
@@ -579,26 +607,59 @@ std::string run_result_text(const FlutterRun& r, double seconds) {
 
 }  // namespace
 
-int run_flutter(const FlutterOptions& o) {
-  const std::vector<double> vf = parse_vf_list(o.vf);
-  if (o.jobs < 0) input_error("--jobs {}: expected a positive number of parallel runs", o.jobs);
-  for (const auto& s : o.overrides)
-    if (trim(s.substr(0, s.find('='))) == "aeroelastic.vf")
-      input_error("--set {}: the sweep sets aeroelastic.vf for each run; give the values with --vf",
-                  s);
-  const std::string dir = o.output.empty() ? "results/flutter_" + case_stem(o.case_path) : o.output;
+SweepContext make_sweep_context(const std::string& case_path, const std::string& dir,
+                                const std::vector<std::string>& overrides,
+                                const FlutterOptions& o) {
+  SweepContext c;
+  c.case_path = case_path;
+  c.dir = dir;
+  c.overrides = overrides;
+  c.exe = !o.executable.empty() ? o.executable : "/proc/self/exe";
+  FlutterOptions id = o;
+  id.overrides = overrides;
+  c.identity = run_identity(id, c.exe);
+  c.jobs_option = o.jobs;
+  c.rerun = o.rerun;
+  c.command = o.command;
   prepare_output_dir(dir);
-  const std::string exe = !o.executable.empty() ? o.executable : "/proc/self/exe";
-  const std::string identity = run_identity(o, exe);
-  const JobPlan plan = plan_jobs(int(vf.size()), available_cores(), o.jobs, omp_threads_env());
+  return c;
+}
+
+namespace {
+
+// The V_f directories of a sweep directory that hold a finished run of this identity.
+std::vector<FlutterRun> finished_runs(const SweepContext& ctx) {
+  std::vector<FlutterRun> out;
+  std::error_code ec;
+  if (ctx.rerun) return out;
+  for (const auto& e : fs::directory_iterator(ctx.dir, ec)) {
+    if (!e.is_directory() || !e.path().filename().string().starts_with("vf_")) continue;
+    const nlohmann::json rec = read_json((e.path() / kRecordFile).string());
+    const auto vf = finite_number(rec, "vf");
+    if (!vf || !rec.contains("identity") || rec["identity"] != ctx.identity ||
+        e.path().filename().string() != vf_dir_name(*vf))
+      continue;
+    const nlohmann::json s = read_json((e.path() / "summary.json").string());
+    if (reuse_action(*vf, s, false, false, vf) == ReuseAction::Reuse)
+      out.push_back(reused_run(*vf, s));
+  }
+  return out;
+}
+
+// Runs (or reuses) the V_f values in ctx.dir, in parallel; returns those that ended. A run with
+// bad input throws InputError (the others are stopped); a SIGINT / SIGTERM stops the batch, the
+// runs keeping their checkpoints (g_flutter_signal says which).
+std::vector<FlutterRun> run_batch(SweepContext& ctx, const std::vector<double>& vf,
+                                  const std::string& prefix = "") {
+  const std::string& dir = ctx.dir;
+  const JobPlan plan =
+      plan_jobs(int(vf.size()), available_cores(), ctx.jobs_option, omp_threads_env());
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e)
     if (!std::string_view(*e).starts_with("OMP_NUM_THREADS=")) env.emplace_back(*e);
   env.push_back(fmt::format("OMP_NUM_THREADS={}", plan.threads));
-
-  SweepSignals signals;
   const bool tty = isatty(1) != 0;
-  Progress progress(vf, tty);
+  Progress progress(vf, tty, prefix);
   std::vector<std::optional<FlutterRun>> results(vf.size());
   std::vector<ReuseAction> action(vf.size());
   std::vector<std::size_t> queue;
@@ -608,9 +669,10 @@ int run_flutter(const FlutterOptions& o) {
     const nlohmann::json rec = read_json(rd + "/" + kRecordFile);
     const std::optional<double> recorded = finite_number(rec, "vf");
     // A finished run of another case file, other overrides or another build is run again.
-    const bool same = rec.is_object() && rec.contains("identity") && rec["identity"] == identity;
+    const bool same =
+        rec.is_object() && rec.contains("identity") && rec["identity"] == ctx.identity;
     action[k] =
-        reuse_action(vf[k], s, fs::exists(rd + "/checkpoint.bin"), o.rerun || !same, recorded);
+        reuse_action(vf[k], s, fs::exists(rd + "/checkpoint.bin"), ctx.rerun || !same, recorded);
     if (action[k] == ReuseAction::Reuse) {
       results[k] = reused_run(vf[k], s);
       progress.set(k, run_result_text(*results[k], 0), true);
@@ -620,12 +682,10 @@ int run_flutter(const FlutterOptions& o) {
                    false);
     }
   }
-  fmt::print(
-      "stillgrid flutter: {} V_f values, {} to run ({} at a time, {} thread(s) each), in {}\n",
-      vf.size(), queue.size(), plan.jobs, plan.threads, dir);
+  fmt::print("{}{} V_f values, {} to run ({} at a time, {} thread(s) each), in {}\n", prefix,
+             vf.size(), queue.size(), plan.jobs, plan.threads, dir);
   std::fflush(stdout);
   progress.draw(true);
-
   std::vector<Child> running;
   std::size_t next = 0;
   int forwarded = 0;                       // signals passed on to the children
@@ -686,7 +746,7 @@ int run_flutter(const FlutterOptions& o) {
         const std::size_t k = queue[next++];
         const std::string rd = dir + "/" + vf_dir_name(vf[k]);
         prepare_output_dir(rd);
-        std::vector<std::string> args = {exe, "run", o.case_path, "--set",
+        std::vector<std::string> args = {ctx.exe, "run", ctx.case_path, "--set",
                                          fmt::format("aeroelastic.vf={}", vf[k])};
         const bool restart = action[k] == ReuseAction::Restart;
         if (!restart) {
@@ -695,7 +755,7 @@ int run_flutter(const FlutterOptions& o) {
           fs::remove(rd + "/" + kRecordFile, ec);
           args.insert(args.end(), {"--output", rd});
         }
-        for (const auto& s : o.overrides) args.insert(args.end(), {"--set", s});
+        for (const auto& s : ctx.overrides) args.insert(args.end(), {"--set", s});
         if (restart) args.insert(args.end(), {"--restart", rd});
         Child c;
         c.index = k;
@@ -734,11 +794,15 @@ int run_flutter(const FlutterOptions& o) {
         const std::string rd = dir + "/" + vf_dir_name(vf[c.index]);
         write_file_atomic(
             rd + "/" + kRecordFile,
-            nlohmann::json{{"vf", vf[c.index]}, {"exit_code", c.code}, {"identity", identity}}
+            nlohmann::json{{"vf", vf[c.index]}, {"exit_code", c.code}, {"identity", ctx.identity}}
                     .dump() +
                 "\n");
         FlutterRun r = classify_run(vf[c.index], c.code, read_json(rd + "/summary.json"));
         const double secs = std::chrono::duration<double>(Clock::now() - c.start).count();
+        if (r.usable()) {
+          ctx.run_seconds += secs;
+          ++ctx.runs_done;
+        }
         if (!r.usable() && c.code != 130 && c.code != 143) {
           const std::string line = child_error_line(slurp(rd + "/stderr.log"));
           if (!line.empty()) r.error += ": " + line;
@@ -766,10 +830,207 @@ int run_flutter(const FlutterOptions& o) {
   }
   progress.draw(true);
   if (abort_error) throw InputError(*abort_error);
-
   std::vector<FlutterRun> runs;
   for (auto& r : results)
     if (r) runs.push_back(*r);
+  return runs;
+}
+
+}  // namespace
+
+// The plot of a sweep directory; a missing Python or matplotlib is only a warning.
+void run_plot_script(const std::string& script_name, const std::vector<std::string>& args,
+                     const std::string& what) {
+  const std::string script = STILLGRID_SOURCE_DIR "/scripts/" + script_name;
+  const std::string py = "/usr/bin/python3";
+  if (access(py.c_str(), X_OK) != 0) {
+    fmt::print(stderr, "stillgrid: warning: {} not found; {} not written\n", py, what);
+    return;
+  }
+  std::vector<std::string> all = {py, script};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> av;
+  for (auto& x : all) av.push_back(x.data());
+  av.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(py.c_str(), av.data());
+    _exit(127);
+  }
+  int st = 0, seen = g_flutter_signals.load();
+  pid_t w = -1;
+  while (pid > 0 && (w = waitpid(pid, &st, 0)) < 0 && errno == EINTR)
+    if (g_flutter_signals.load() > seen) {  // a Ctrl-C while plotting stops the plot
+      seen = g_flutter_signals.load();
+      kill(pid, g_flutter_signal.load());
+    }
+  if (pid < 0 || w != pid || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+    fmt::print(stderr, "stillgrid: warning: {} {} failed; {} not written\n", py, script, what);
+}
+
+namespace {
+
+void print_stop(const char* what, int sig, int done, std::size_t total,
+                const std::string& command) {
+  fmt::print(stderr,
+             "stillgrid: flutter {} stopped by {}: {} of {} runs finished; the stopped runs kept "
+             "their checkpoints\n",
+             what, sig == SIGINT ? "SIGINT" : "SIGTERM", done, total);
+  fmt::print(stderr,
+             "stillgrid: resume with the same command (finished runs are reused, stopped ones "
+             "restarted; --rerun runs all again): {}\n",
+             command);
+}
+
+// The flutter mode of a search: the coupled mode at the flutter frequency, by the amplitudes of
+// the generalised coordinates in the run nearest the crossing (largest = 1).
+nlohmann::json flutter_mode(const FlutterRun& r) {
+  nlohmann::json m = nlohmann::json::object();
+  if (!r.aeroelastic.contains("modes") || !r.aeroelastic["modes"].is_array()) return m;
+  std::vector<double> amp;
+  for (const auto& e : r.aeroelastic["modes"]) {
+    const auto a = finite_number(e, "amplitude");
+    const auto f = finite_number(e, "freq_hz");
+    const bool same = f && r.freq_hz && std::abs(*f - *r.freq_hz) <= 0.05 * *r.freq_hz;
+    amp.push_back(a && same ? std::abs(*a) : 0.0);
+  }
+  const double top = amp.empty() ? 0 : *std::max_element(amp.begin(), amp.end());
+  if (top <= 0) return m;
+  std::string label;
+  for (std::size_t i = 0; i < amp.size(); ++i) {
+    amp[i] /= top;
+    if (amp[i] >= 0.1) label += fmt::format("{}{}", label.empty() ? "mode " : "+", i + 1);
+  }
+  m["participation"] = amp;
+  m["label"] = label;
+  m["freq_hz"] = opt_json(r.freq_hz);
+  return m;
+}
+
+}  // namespace
+
+SearchOptions search_options(const FlutterOptions& o) {
+  SearchOptions so = o.search;
+  if (o.range.size() == 2) {
+    so.lo = o.range[0];
+    so.hi = o.range[1];
+  }
+  return so;
+}
+
+double case_vf(const std::string& case_path, const std::vector<std::string>& overrides) {
+  return load_case(case_path, overrides).aeroelastic.vf;
+}
+
+SearchOutcome search_flutter(SweepContext& ctx, const SearchOptions& so,
+                             const std::string& prefix) {
+  SearchOutcome out;
+  std::vector<FlutterRun> runs = finished_runs(ctx);
+  out.reused = int(runs.size());
+  while (true) {
+    const SearchStep st = next_search_step(runs, so);
+    out.step = st;
+    if (st.kind != SearchStep::Kind::Run) break;
+    fmt::print("{}search: running V_f = {}\n", prefix, fmt::join(st.next, ", "));
+    std::fflush(stdout);
+    std::vector<FlutterRun> got = run_batch(ctx, st.next, prefix);
+    for (auto& r : got) runs.push_back(std::move(r));
+    if (g_flutter_signals.load() > 0) {
+      out.stopped = g_flutter_signal.load();
+      break;
+    }
+    // A run that failed (not diverged) gives no damping: running it again would fail again.
+    for (double v : st.next)
+      if (std::none_of(runs.begin(), runs.end(), [&](const FlutterRun& r) {
+            return r.usable() && vf_dir_name(r.vf) == vf_dir_name(v);
+          })) {
+        out.failed = fmt::format("the run at V_f = {} failed (see {}/{}/stderr.log)", v, ctx.dir,
+                                 vf_dir_name(v));
+        break;
+      }
+    if (!out.failed.empty()) break;
+  }
+  out.runs = runs;
+  // The run nearest the crossing on the unstable side names the flutter mode.
+  if (out.step.kind == SearchStep::Kind::Done && out.step.point.bracket)
+    for (const auto& r : runs)
+      if (r.vf == out.step.point.bracket->second ||
+          (r.vf == out.step.point.bracket->first && out.mode.empty()))
+        if (r.usable() && r.damping) out.mode = flutter_mode(r);
+  nlohmann::json s = flutter_summary(runs, out.step.point);
+  s["case"] = ctx.case_path;
+  s["overrides"] = ctx.overrides;
+  nlohmann::json sr;
+  sr["result"] = out.step.kind == SearchStep::Kind::Done        ? "found"
+                 : out.step.kind == SearchStep::Kind::NoBracket ? "no-bracket"
+                                                                : "incomplete";
+  sr["message"] = out.failed.empty() ? out.step.message : out.failed;
+  if (out.step.kind == SearchStep::Kind::Done) {
+    sr["uncertainty"] = out.step.uncertainty;
+    sr["limited_by"] = out.step.limited_by;
+  }
+  sr["tolerance"] = so.tol;
+  sr["range"] = {so.lo, so.hi};
+  sr["start"] = so.start;
+  sr["runs_used"] = runs.size();
+  sr["runs_reused"] = out.reused;
+  s["search"] = sr;
+  s["flutter_mode"] = out.mode;
+  s["complete"] = out.stopped == 0 && out.failed.empty();
+  if (out.stopped) s["stopped"] = out.stopped == SIGINT ? "SIGINT" : "SIGTERM";
+  write_file_atomic(ctx.dir + "/summary.json", s.dump(2) + "\n");
+  out.summary = s;
+  return out;
+}
+
+int run_flutter(const FlutterOptions& o) {
+  if (o.jobs < 0) input_error("--jobs {}: expected a positive number of parallel runs", o.jobs);
+  for (const auto& s : o.overrides)
+    if (trim(s.substr(0, s.find('='))) == "aeroelastic.vf")
+      input_error("--set {}: the sweep sets aeroelastic.vf for each run; give the values with --vf",
+                  s);
+  const std::vector<double> vf = o.vf ? parse_vf_list(*o.vf) : std::vector<double>{};
+  SearchOptions so = search_options(o);
+  const bool search = !o.vf;
+  if (search) {
+    if (so.start <= 0) so.start = case_vf(o.case_path, o.overrides);
+    so.per_round =
+        o.jobs > 0 ? o.jobs : std::max(1, available_cores() / std::max(1, omp_threads_env()));
+    check_search_options(so);
+  }
+  const std::string dir = o.output.empty() ? "results/flutter_" + case_stem(o.case_path) : o.output;
+  SweepContext ctx = make_sweep_context(o.case_path, dir, o.overrides, o);
+  SweepSignals signals;
+
+  if (search) {
+    const SearchOutcome r = search_flutter(ctx, so);
+    fmt::print("\n{}", flutter_table(r.runs, r.step.point));
+    fmt::print("search: {}\n", r.summary["search"]["message"].get<std::string>());
+    if (r.mode.contains("label"))
+      fmt::print("flutter mode: {} (participation {:.2f})\n", r.mode["label"].get<std::string>(),
+                 fmt::join(r.mode["participation"].get<std::vector<double>>(), " : "));
+    fmt::print("runs used: {} ({} reused, {} run now); summary: {}/summary.json\n", r.runs.size(),
+               r.reused, int(r.runs.size()) - r.reused, dir);
+    std::fflush(stdout);
+    if (r.stopped) {
+      const int done = int(std::count_if(r.runs.begin(), r.runs.end(),
+                                         [](const FlutterRun& x) { return x.usable(); }));
+      print_stop("search", r.stopped, done, r.runs.size(), o.command);
+      return 128 + r.stopped;
+    }
+    run_plot_script("plot_flutter.py", {dir}, dir + "/flutter.png");
+    if (!r.failed.empty()) {
+      fmt::print(stderr, "stillgrid: flutter search: {}\n", r.failed);
+      return 2;
+    }
+    if (r.step.kind != SearchStep::Kind::Done) {
+      fmt::print(stderr, "stillgrid: flutter search: no flutter point: {}\n", r.step.message);
+      return 2;
+    }
+    return 0;
+  }
+
+  const std::vector<FlutterRun> runs = run_batch(ctx, vf);
   const int sig = g_flutter_signal.load();
   const FlutterPoint point = find_flutter_point(runs);
   nlohmann::json s = flutter_summary(runs, point);
@@ -783,38 +1044,10 @@ int run_flutter(const FlutterOptions& o) {
   if (sig) {
     const int done = int(
         std::count_if(runs.begin(), runs.end(), [](const FlutterRun& r) { return r.usable(); }));
-    fmt::print(stderr,
-               "stillgrid: flutter sweep stopped by {}: {} of {} runs finished; the stopped runs "
-               "kept their checkpoints\n",
-               sig == SIGINT ? "SIGINT" : "SIGTERM", done, vf.size());
-    fmt::print(stderr,
-               "stillgrid: resume with the same command (finished runs are reused, stopped ones "
-               "restarted; --rerun runs all again): {}\n",
-               o.command);
+    print_stop("sweep", sig, done, vf.size(), o.command);
     return 128 + sig;
   }
-  // The plot; a missing Python or matplotlib is only a warning.
-  const std::string script = STILLGRID_SOURCE_DIR "/scripts/plot_flutter.py";
-  const std::string py = "/usr/bin/python3";
-  if (access(py.c_str(), X_OK) != 0) {
-    fmt::print(stderr, "stillgrid: warning: {} not found; {}/flutter.png not written\n", py, dir);
-  } else {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      execl(py.c_str(), py.c_str(), script.c_str(), dir.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    int st = 0, seen = g_flutter_signals.load();
-    pid_t w = -1;
-    while (pid > 0 && (w = waitpid(pid, &st, 0)) < 0 && errno == EINTR)
-      if (g_flutter_signals.load() > seen) {  // a Ctrl-C while plotting stops the plot
-        seen = g_flutter_signals.load();
-        kill(pid, g_flutter_signal.load());
-      }
-    if (pid < 0 || w != pid || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
-      fmt::print(stderr, "stillgrid: warning: {} {} failed; {}/flutter.png not written\n", py,
-                 script, dir);
-  }
+  run_plot_script("plot_flutter.py", {dir}, dir + "/flutter.png");
   const bool all =
       std::all_of(runs.begin(), runs.end(), [](const FlutterRun& r) { return r.usable(); });
   if (!all)

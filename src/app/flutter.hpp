@@ -19,9 +19,22 @@ class App;
 
 namespace sg::app {
 
+// The automatic search (app/flutter_search.hpp): start, range, tolerance, runs per round, limit.
+struct SearchOptions {
+  double start = 0.3;  // the first V_f (flutter: 0 = the case's aeroelastic.vf)
+  double lo = 0.1;     // the range searched
+  double hi = 1.0;
+  double tol = 0.005;  // relative: stop at ±0.5 %
+  double step = 0.08;  // the first bracketing step (relative)
+  int per_round = 2;   // runs started together (the cores)
+  int max_runs = 16;
+};
+
 struct FlutterOptions {
   std::string case_path;
-  std::string vf;                      // "0.25,0.27,0.29"
+  std::optional<std::string> vf;       // "0.25,0.27,0.29"; none: the automatic search
+  SearchOptions search{.start = 0};    // the search (start 0: the case's aeroelastic.vf)
+  std::vector<double> range;           // --range low,high of the search
   std::string output;                  // default results/flutter_<case name>
   int jobs = 0;                        // 0: as many as V_f values up to the core count
   std::vector<std::string> overrides;  // passed to every run
@@ -34,9 +47,10 @@ struct FlutterOptions {
 // hint).
 CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv);
 
-// Runs the sweep. Returns 0 when every run gave a result (ok, not converged or diverged), 2 when
-// some failed otherwise (the summary holds the others), 128 + the signal on SIGINT / SIGTERM; bad
-// input (the --vf list, a child that exits with 1) throws InputError.
+// Runs the sweep, or without a --vf list the search (app/flutter_search.hpp). Returns 0 when every
+// run gave a result (ok, not converged or diverged), 2 when some failed otherwise (the summary
+// holds the others), 128 + the signal on SIGINT / SIGTERM; bad input (the --vf list, a child that
+// exits with 1) throws InputError.
 int run_flutter(const FlutterOptions& o);
 
 // ---- pure logic --------------------------------------------------------------------------------
@@ -64,6 +78,7 @@ struct FlutterRun {
   double vf = 0;
   RunStatus status = RunStatus::Failed;
   std::optional<double> damping, freq_hz, freq_ratio;  // damping: null when diverged or failed
+  std::optional<double> damping_scatter;               // ± of the identified damping, if known
   std::string dir;                                     // relative to the sweep directory
   int exit_code = 0;
   bool reused = false;

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/bench.hpp"
+#include "app/boundary.hpp"
 #include "app/flutter.hpp"
 #include "app/run.hpp"
 #include "core/error.hpp"
@@ -32,11 +33,14 @@ int main(int argc, char** argv) {
   bench->allow_extras();
   sg::app::FlutterOptions fo;
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
+  sg::app::BoundaryOptions bdo;
+  auto* boundary = sg::app::add_boundary_command(app, bdo, argc, argv);
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return sg::app::run_case(ro);
     if (*flutter) return sg::app::run_flutter(fo);
+    if (*boundary) return sg::app::run_boundary(bdo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
       return sg::app::run_bench(bo);

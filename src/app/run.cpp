@@ -4,6 +4,7 @@
 #include "app/signals.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "io/output.hpp"
 #include "solver/multigrid.hpp"
 #include "structure/identify.hpp"
+#include "structure/rom.hpp"
 
 namespace sg::app {
 
@@ -150,9 +152,27 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
     modes.push_back(e);
   }
   nlohmann::json r{{"modes", modes}};
-  // The response of mode 1 (first bending, the flutter mode's main part) decides.
+  // The response of mode 1 (first bending, the flutter mode's main part) decides. The scatter of
+  // its damping: the change when the first half of the identified window is dropped too (the
+  // record from (1 + skip)/2 on), which a clean damped oscillation does not feel.
   if (!modes.empty() && modes[0].contains("zeta")) {
     r["damping"] = modes[0]["zeta"];
+    std::vector<double> late;
+    for (std::size_t k = (first + steps.size()) / 2; k < steps.size(); ++k)
+      late.push_back(steps[k].structure[0]);
+    try {
+      structure::IdentifyOptions opt;
+      opt.n_modes = 2;
+      const auto fit = structure::identify_modes(late, dt_s, opt);
+      const double f0 = modes[0]["freq_hz"].get<double>();
+      const auto near = std::min_element(fit.begin(), fit.end(), [&](const auto& a, const auto& b) {
+        return std::abs(a.damped_freq_hz - f0) < std::abs(b.damped_freq_hz - f0);
+      });
+      if (near != fit.end() && std::abs(near->damped_freq_hz - f0) <= 0.05 * f0)
+        r["damping_scatter"] = std::abs(near->zeta - modes[0]["zeta"].get<double>());
+    } catch (const std::exception&) {
+      // too short a record: no scatter estimate
+    }
     r["freq_hz"] = modes[0]["freq_hz"];
     r["freq_ratio"] = 2 * std::numbers::pi * modes[0]["freq_hz"].get<double>() / omega_alpha;
   }
@@ -173,6 +193,16 @@ std::unique_ptr<Aeroelastic> make_coupling(const CaseConfig& c, const Grid& grid
   tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
   try {
     coupling::ModalWall wall(ae.model, grid, fine, ae.scales, ae.start, tps);
+    if (const AeroelasticConfig& a = c.aeroelastic; a.pulse_mode > 0) {
+      // A forced-motion run of the reduced-order model: a Gaussian pulse of one mode.
+      structure::GaussianPulse pulse;
+      pulse.mode = a.pulse_mode - 1;
+      pulse.amplitude = a.pulse_amplitude;
+      pulse.sigma = a.pulse_width > 0 ? a.pulse_width : 3 * ae.dt_seconds;
+      pulse.t0 = 6 * pulse.sigma;
+      const int n = a.n_modes;
+      wall.set_prescribed([pulse, n](double t) { return pulse.at(t, n); });
+    }
     return std::make_unique<Aeroelastic>(Aeroelastic{std::move(ae), std::move(wall)});
   } catch (const InputError& e) {
     input_error(
@@ -290,6 +320,10 @@ int run_unsteady(const CaseConfig& c, const Grid& grid, const FlowParams& fp,
     j["dt_seconds"] = ae->dt_seconds;
     j["steps"] = r.steps.size();
     j["modes_source"] = a.modes;
+    if (a.pulse_mode > 0)
+      j["pulse"] = {{"mode", a.pulse_mode},
+                    {"amplitude", a.pulse_amplitude},
+                    {"sigma_s", a.pulse_width > 0 ? a.pulse_width : 3 * ae->dt_seconds}};
     s["aeroelastic"] = j;
     s["unsteady"] = true;
     s["wall_method"] = up.method == WallMethod::MovingGrid ? "moving-grid" : "transpiration";

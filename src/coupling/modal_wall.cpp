@@ -61,7 +61,11 @@ ModalWall::ModalWall(const structure::ModalModel& model, const Grid& base, const
   q_.assign(n, 0.0);
 }
 
-void ModalWall::begin_step(real, real dt) {
+void ModalWall::begin_step(real t, real dt) {
+  if (prescribed_) {
+    estimate_ = prescribed_(t * scales_.time());
+    return;
+  }
   estimate_ = integrator_.begin_step(dt * scales_.time());
   r_prev_.clear();  // the relaxed force carries over from the last step
 }
@@ -86,6 +90,7 @@ real ModalWall::update(const Level& fine, const FlowParams& fp) {
   q_ = generalised_forces(fine, fp, phi_faces_);
   const double to_si = scales_.pressure() * scales_.length * scales_.length;
   for (auto& q : q_) q *= to_si;
+  if (prescribed_) return 0;  // forced motion: nothing to iterate
   // One flow cycle and one structural solve are a fixed-point iteration whose gain can exceed one
   // (in pseudo time the flow answers a wall velocity with an acoustic pressure ρ∞a∞Δq_b), so the
   // force that drives the structure is relaxed, Q* ← Q* + ω (Q − Q*), with Aitken's ω from the
@@ -120,6 +125,10 @@ real ModalWall::update(const Level& fine, const FlowParams& fp) {
 }
 
 void ModalWall::end_step() {
+  if (prescribed_) {
+    forced_ = estimate_;
+    return;
+  }
   integrator_.accept();
   estimate_ = integrator_.state();
 }
@@ -171,8 +180,9 @@ void ModalWall::restore(const std::vector<real>& s) {
 }
 
 std::vector<real> ModalWall::record() const {
-  std::vector<real> r = integrator_.state().xi;
-  r.insert(r.end(), integrator_.state().xi_dot.begin(), integrator_.state().xi_dot.end());
+  const structure::ModalState& st = prescribed_ ? forced_ : integrator_.state();
+  std::vector<real> r = st.xi;
+  r.insert(r.end(), st.xi_dot.begin(), st.xi_dot.end());
   r.insert(r.end(), q_.begin(), q_.end());
   return r;
 }

@@ -5,6 +5,7 @@
 // sub-iterations of the flow, and the wall d = Σ ξ_i φ_i, q_b = Σ ξ_i' φ_i handed to either wall
 // method. The structure works in SI units, the flow in its own (ρ∞, a∞, the grid's length unit).
 #pragma once
+#include <functional>
 #include <unordered_map>
 
 #include "structure/interpolation.hpp"
@@ -42,6 +43,13 @@ class ModalWall final : public CoupledStructure {
   std::vector<real> save() const override;
   void restore(const std::vector<real>& state) override;
 
+  // Forced motion (the pulse runs of the reduced-order model): the modal state follows
+  // `state_at(t)` (t in seconds) instead of the modal equations; the loads are still computed
+  // and recorded.
+  void set_prescribed(std::function<structure::ModalState(double)> state_at) {
+    prescribed_ = std::move(state_at);
+  }
+
   int n_modes() const { return integrator_.n_modes(); }
   const structure::ModalState& estimate() const { return estimate_; }
   const std::vector<real>& forces() const { return q_; }  // Q_i of the last update [SI]
@@ -70,6 +78,8 @@ class ModalWall final : public CoupledStructure {
   std::vector<real> r_prev_;     // last residual of this step (Aitken)
   static constexpr double kOmegaMin = 0.1;
   double omega_ = 1;  // carried from step to step
+  std::function<structure::ModalState(double)> prescribed_;
+  structure::ModalState forced_;  // the prescribed state of the last accepted step
 };
 
 }  // namespace sg::coupling

@@ -1,0 +1,72 @@
+// The machinery of the flutter commands above the pure logic: a sweep directory whose V_f runs
+// are child `stillgrid run` processes (reused when finished, restarted when stopped), and the
+// automatic search over them. `stillgrid flutter` drives one directory, `stillgrid boundary` one
+// per Mach number and wall method.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/flutter.hpp"
+#include "app/flutter_search.hpp"
+#include "app/signals.hpp"
+
+namespace sg::app {
+
+struct SweepContext {
+  std::string case_path, dir, exe, identity, command;
+  std::vector<std::string> overrides;  // passed to every run
+  int jobs_option = 0;
+  bool rerun = false;
+  double run_seconds = 0;  // wall time of the runs done (not reused) by this process
+  int runs_done = 0;
+};
+
+// A sweep directory (created) for the case with these overrides; executable, --jobs, --rerun
+// and the command from `o`.
+SweepContext make_sweep_context(const std::string& case_path, const std::string& dir,
+                                const std::vector<std::string>& overrides, const FlutterOptions& o);
+
+struct SearchOutcome {
+  SearchStep step;               // the last decision: Done, NoBracket (Run: stopped or failed)
+  std::vector<FlutterRun> runs;  // every run used, reused ones included
+  int reused = 0;                // finished runs found in the directory at the start
+  int stopped = 0;               // the signal that stopped it, or 0
+  std::string failed;            // a run that gave no result, in words
+  nlohmann::json mode;           // the flutter mode: participation of the modes, label
+  nlohmann::json summary;        // as written to DIR/summary.json
+};
+
+// The search in ctx.dir, starting from the finished runs there; writes DIR/summary.json.
+// `prefix` starts every progress line (the boundary's point).
+SearchOutcome search_flutter(SweepContext& ctx, const SearchOptions& so,
+                             const std::string& prefix = "");
+
+// SIGINT / SIGTERM caught for the lifetime of the object (forwarded to the runs, which stop
+// cleanly); signal(): the last one received, 0 if none.
+class SweepSignals {
+ public:
+  SweepSignals();
+  static int signal();
+
+ private:
+  SignalScope scope_;
+};
+
+// The cores this process may use (its affinity mask).
+int available_cores();
+// OMP_NUM_THREADS as a positive number, else 0.
+int omp_threads_env();
+// The case's aeroelastic.vf with these overrides.
+double case_vf(const std::string& case_path, const std::vector<std::string>& overrides);
+// Runs scripts/<script> with /usr/bin/python3; a failure is a warning naming `what`.
+void run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                     const std::string& what);
+// The search options --start, --range, --tol, --max-runs on a subcommand.
+void add_search_options(CLI::App& f, SearchOptions& s, std::vector<double>& range);
+// o.search with o.range applied.
+SearchOptions search_options(const FlutterOptions& o);
+// "1m05s"
+std::string clock_text(double seconds);
+
+}  // namespace sg::app
