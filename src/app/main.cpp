@@ -5,6 +5,7 @@
 #include "app/bench.hpp"
 #include "app/boundary.hpp"
 #include "app/flutter.hpp"
+#include "app/rom.hpp"
 #include "app/run.hpp"
 #include "core/error.hpp"
 
@@ -35,12 +36,15 @@ int main(int argc, char** argv) {
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
   sg::app::BoundaryOptions bdo;
   auto* boundary = sg::app::add_boundary_command(app, bdo, argc, argv);
+  sg::app::RomOptions rmo;
+  auto* rom = sg::app::add_rom_command(app, rmo);
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return sg::app::run_case(ro);
     if (*flutter) return sg::app::run_flutter(fo);
     if (*boundary) return sg::app::run_boundary(bdo);
+    if (*rom) return sg::app::run_rom(rmo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
       return sg::app::run_bench(bo);

@@ -1,0 +1,288 @@
+#include "app/rom.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/flutter.hpp"
+#include "app/run.hpp"
+#include "app/sweep.hpp"
+#include "core/error.hpp"
+#include "io/case_setup.hpp"
+#include "io/conditions.hpp"
+#include "io/config.hpp"
+#include "io/files.hpp"
+#include "structure/rom.hpp"
+
+namespace sg::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// The columns of a history.csv by name.
+std::map<std::string, std::vector<double>> read_columns(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) input_error("{}: cannot read", path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k)
+      cols[names[k]].push_back(std::stod(c));
+  }
+  return cols;
+}
+
+const std::vector<double>& column(const std::map<std::string, std::vector<double>>& cols,
+                                  const std::string& name, const std::string& path) {
+  const auto it = cols.find(name);
+  if (it == cols.end()) input_error("{}: no column '{}'", path, name);
+  return it->second;
+}
+
+std::string cell(const std::optional<double>& v) {
+  return v ? fmt::format("{:.4f}", *v) : std::string();
+}
+
+}  // namespace
+
+CLI::App* add_rom_command(CLI::App& app, RomOptions& o) {
+  auto* r = app.add_subcommand(
+      "rom",
+      "reduced-order flutter boundary: pulse runs per mode, identified aerodynamics, root locus");
+  r->add_option("case", o.case_path, "case directory or file (with aeroelastic.conditions)")
+      ->required();
+  r->add_option("--machs", o.machs, "Mach numbers of the table, comma-separated (default: all)");
+  r->add_option("--output,-o", o.output, "output directory (default results/rom_<case>)");
+  r->add_option("--set", o.overrides, "override a case key in every run: section.key=value");
+  r->add_option("--range", o.vf_range, "V_f range of the root locus, low,high (default 0.1,1.0)")
+      ->expected(2)
+      ->delimiter(',');
+  r->add_option("--amplitude", o.amplitude, "peak generalised displacement of the pulses (1e-4)");
+  r->add_option("--duration", o.duration, "seconds simulated per pulse run (0.15)");
+  r->add_option("--lags", o.lags, "lag roots of the rational-function fit (4)");
+  r->add_option("--linear", o.linear, "the linear-theory table shown with the results");
+  r->add_option("--compare", o.compare, "a `stillgrid boundary` directory to put beside");
+  r->add_flag("--rerun", o.rerun, "run the pulse runs again even where finished ones exist");
+  return r;
+}
+
+int run_rom(const RomOptions& o) {
+  if (o.vf_range.size() != 2 || !(o.vf_range[0] > 0 && o.vf_range[1] > o.vf_range[0]))
+    input_error("--range: expected 0 < low < high");
+  if (!(o.duration > 0)) input_error("--duration {}: expected a positive time", o.duration);
+  if (o.lags < 1 || o.lags > 12) input_error("--lags {}: expected 1 to 12", o.lags);
+  const CaseConfig base = load_case(o.case_path, o.overrides);
+  if (!base.aeroelastic.enabled || base.aeroelastic.conditions.empty())
+    input_error(
+        "{}: the reduced-order boundary needs an aeroelastic case with "
+        "aeroelastic.conditions",
+        base.file);
+  const auto table =
+      read_flutter_conditions(resolve_case_path(base.aeroelastic.conditions, base.file));
+  std::vector<FlutterCondition> linear;
+  if (!o.linear.empty()) linear = read_flutter_conditions(resolve_case_path(o.linear, ""), false);
+  auto row = [](const std::vector<FlutterCondition>& t, double m) -> const FlutterCondition* {
+    for (const auto& c : t)
+      if (std::abs(c.mach - m) <= 5e-4) return &c;
+    return nullptr;
+  };
+  std::vector<double> machs;
+  if (o.machs.empty())
+    for (const auto& r : table) machs.push_back(r.mach);
+  else
+    for (double m : parse_vf_list(o.machs))
+      machs.push_back(find_condition(table, m, base.aeroelastic.conditions, "--machs").mach);
+  std::string stem = fs::path(o.case_path).lexically_normal().filename().string();
+  if (stem.empty()) stem = fs::path(o.case_path).lexically_normal().parent_path().filename();
+  const std::string dir = o.output.empty() ? "results/rom_" + stem : o.output;
+  prepare_output_dir(dir);
+  const int n = base.aeroelastic.n_modes;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  int runs_done = 0, runs_total = int(machs.size()) * n;
+  double run_seconds = 0;
+
+  nlohmann::json points = nlohmann::json::array();
+  std::string csv =
+      "mach,method,vf,freq_ratio,vf_uncertainty,flutter_mode,result,runs,vf_experiment,"
+      "freq_ratio_experiment,vf_linear,freq_ratio_linear\n";
+  for (std::size_t im = 0; im < machs.size(); ++im) {
+    const double mach = machs[im];
+    const std::string mdir = fmt::format("{}/M{:.3f}", dir, mach);
+    prepare_output_dir(mdir);
+    std::vector<std::string> sets = o.overrides;
+    sets.push_back(fmt::format("aeroelastic.condition={}", mach));
+    sets.push_back("wall.method=transpiration");
+    sets.push_back(fmt::format("aeroelastic.duration={}", o.duration));
+    sets.push_back(fmt::format("aeroelastic.pulse_amplitude={}", o.amplitude));
+    const CaseConfig c = load_case(o.case_path, sets);
+    std::vector<structure::PulseRun> runs;
+    nlohmann::json ae;
+    for (int j = 1; j <= n; ++j) {
+      const std::string rdir = fmt::format("{}/pulse_mode{}", mdir, j);
+      std::vector<std::string> rs = sets;
+      rs.push_back(fmt::format("aeroelastic.pulse_mode={}", j));
+      std::string key;
+      for (const auto& s : rs) key += s + "\n";
+      const nlohmann::json rec = read_json_file(rdir + "/rom_run.json");
+      nlohmann::json s = read_json_file(rdir + "/summary.json");
+      const bool reuse = !o.rerun && rec.is_object() && rec.value("sets", "") == key &&
+                         s.is_object() && s.contains("aeroelastic") && !s.contains("stopped");
+      if (!reuse) {
+        const double eta =
+            runs_done > 0 ? run_seconds / runs_done * (runs_total - (int(im) * n + j - 1)) : NAN;
+        fmt::print("[M={:.3f} mode {}/{}] pulse run in {} (elapsed {}, about {} left)\n", mach, j,
+                   n, rdir, clock_text(elapsed()), clock_text(eta));
+        std::fflush(stdout);
+        RunOptions ro;
+        ro.case_path = o.case_path;
+        ro.overrides = rs;
+        ro.output = rdir;
+        ro.quiet = true;
+        const auto r0 = std::chrono::steady_clock::now();
+        const int code = run_case(ro);
+        if (code >= 128) {
+          fmt::print(stderr,
+                     "stillgrid: rom stopped; finished pulse runs are kept: resume with the same "
+                     "command\n");
+          return code;
+        }
+        if (code != 0)
+          input_error("{}: the pulse run ended with exit code {} (see its summary.json)", rdir,
+                      code);
+        run_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+        ++runs_done;
+        write_file_atomic(rdir + "/rom_run.json", nlohmann::json{{"sets", key}}.dump() + "\n");
+        s = read_json_file(rdir + "/summary.json");
+      } else {
+        fmt::print("[M={:.3f} mode {}/{}] reused {}\n", mach, j, n, rdir);
+        --runs_total;
+      }
+      ae = s["aeroelastic"];
+      const auto cols = read_columns(rdir + "/history.csv");
+      structure::PulseRun pr;
+      pr.mode = j - 1;
+      pr.dt = ae["dt_seconds"].get<double>();
+      pr.xi = column(cols, fmt::format("xi{}", j), rdir + "/history.csv");
+      for (int i = 1; i <= n; ++i)
+        pr.q.push_back(column(cols, fmt::format("Q{}", i), rdir + "/history.csv"));
+      runs.push_back(std::move(pr));
+    }
+    // The identified aerodynamics and the coupled model.
+    const AeroelasticConfig& a = c.aeroelastic;
+    const double u = ae["speed"].get<double>(), rho = ae["density"].get<double>();
+    const double sqmu = std::sqrt(a.mass_ratio), to_u = a.b_s * a.omega_alpha * sqmu;
+    const AeroelasticSetup setup = make_aeroelastic(c);
+    structure::AeroelasticRom rom;
+    rom.modes = structure::mode_params(setup.model);
+    rom.b = a.b_s;
+    rom.rho = rho;
+    double w_max = 0;
+    for (const auto& m : rom.modes) w_max = std::max(w_max, m.omega);
+    const double k_max = 2 * w_max * a.b_s / (o.vf_range[0] * to_u);
+    const structure::GafSamples gaf =
+        structure::gaf_from_pulses(runs, a.b_s, u, 0.5 * rho * u * u, k_max);
+    rom.rfa = structure::fit_rfa(gaf, {}, o.lags);
+    const structure::RomFlutter f =
+        structure::rom_flutter(rom, o.vf_range[0] * to_u, o.vf_range[1] * to_u, 400);
+    // The root locus over the V_f range.
+    std::string locus = "vf,root,zeta,freq_ratio\n";
+    for (int i = 0; i <= 100; ++i) {
+      const double vf = o.vf_range[0] + (o.vf_range[1] - o.vf_range[0]) * i / 100;
+      const auto roots = rom.roots(vf * to_u);
+      for (std::size_t k = 0; k < roots.size(); ++k)
+        locus += fmt::format("{:.5f},{},{:.6e},{:.6e}\n", vf, k + 1, roots[k].zeta,
+                             roots[k].omega / a.omega_alpha);
+    }
+    write_file_atomic(mdir + "/root_locus.csv", locus);
+    std::optional<double> vf_f, fr_f;
+    if (f.speed) {
+      vf_f = *f.speed / to_u;
+      fr_f = *f.omega / a.omega_alpha;
+    }
+    std::vector<double> others;
+    for (double s : f.other_speeds) others.push_back(s / to_u);
+    const std::string label = f.speed ? fmt::format("branch {}", f.branch + 1) : "";
+    nlohmann::json mj = {{"mach", mach},
+                         {"vf", vf_f ? nlohmann::json(*vf_f) : nlohmann::json(nullptr)},
+                         {"freq_ratio", fr_f ? nlohmann::json(*fr_f) : nlohmann::json(nullptr)},
+                         {"other_crossings_vf", others},
+                         {"branch", f.branch + 1},
+                         {"note", f.note},
+                         {"rfa_rms_error", rom.rfa.rms_error},
+                         {"rfa_lags", rom.rfa.beta},
+                         {"k_max", gaf.k.back()},
+                         {"pulse_speed", u},
+                         {"pulse_amplitude", o.amplitude},
+                         {"dt_seconds", runs[0].dt}};
+    write_file_atomic(mdir + "/rom.json", mj.dump(2) + "\n");
+    const FlutterCondition* e = row(table, mach);
+    const FlutterCondition* l = row(linear, mach);
+    auto opt = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
+    points.push_back({{"mach", mach},
+                      {"method", "reduced-order"},
+                      {"vf", opt(vf_f)},
+                      {"freq_ratio", opt(fr_f)},
+                      {"vf_uncertainty", nullptr},
+                      {"flutter_mode", label},
+                      {"result", f.speed ? "found" : "no-bracket"},
+                      {"message", f.note},
+                      {"runs", n},
+                      {"mass_ratio", e->mass_ratio},
+                      {"vf_experiment", opt(e->vf)},
+                      {"freq_ratio_experiment", opt(e->freq_ratio)},
+                      {"vf_linear", opt(l ? l->vf : std::nullopt)},
+                      {"freq_ratio_linear", opt(l ? l->freq_ratio : std::nullopt)}});
+    csv +=
+        fmt::format("{},reduced-order,{},{},,{},{},{},{},{},{},{}\n", mach, cell(vf_f), cell(fr_f),
+                    label, f.speed ? "found" : "no-bracket", n, cell(e->vf), cell(e->freq_ratio),
+                    cell(l ? l->vf : std::nullopt), cell(l ? l->freq_ratio : std::nullopt));
+    fmt::print("[M={:.3f}] reduced-order: V_f = {}, w_f/w_a = {} ({}; fit error {:.2e}){}\n", mach,
+               cell(vf_f), cell(fr_f), f.speed ? label : f.note, rom.rfa.rms_error,
+               others.empty()
+                   ? ""
+                   : fmt::format("; other crossings at V_f = {:.4f}", fmt::join(others, ", ")));
+    std::fflush(stdout);
+    nlohmann::json j = {{"case", o.case_path}, {"method", "reduced-order"}, {"points", points}};
+    // The time-domain points of a boundary directory, beside.
+    if (!o.compare.empty()) {
+      const nlohmann::json b = read_json_file(o.compare + "/boundary.json");
+      if (b.is_object() && b.contains("points"))
+        for (const auto& p : b["points"]) j["points"].push_back(p);
+    }
+    write_file_atomic(dir + "/boundary.json", j.dump(2) + "\n");
+    write_file_atomic(dir + "/boundary.csv", csv);
+  }
+  fmt::print("reduced-order boundary: {}/boundary.csv ({} pulse runs, {} s of runs, {} in all)\n",
+             dir, runs_done, std::lround(run_seconds), clock_text(elapsed()));
+  run_plot_script("plot_boundary.py", {dir}, dir + "/boundary.png");
+  return 0;
+}
+
+}  // namespace sg::app
