@@ -132,11 +132,8 @@ int run_boundary(const BoundaryOptions& o) {
       machs.push_back(row_at(table, m)->mach);
     }
   }
-  std::string stem = f.case_path;
-  while (!stem.empty() && stem.back() == '/') stem.pop_back();
-  stem = std::filesystem::path(stem).filename().string();
-  if (stem == "case.toml" || stem.empty()) stem = "case";
-  const std::string dir = f.output.empty() ? "results/boundary_" + stem : f.output;
+  const std::string dir =
+      f.output.empty() ? "results/boundary_" + case_stem(f.case_path) : f.output;
   prepare_output_dir(dir);
   SearchOptions so = search_options(f);
   so.per_round =

@@ -438,8 +438,6 @@ int omp_threads_env() {
   return end != e && n > 0 && n < 100000 ? int(n) : 0;
 }
 
-namespace {
-
 nlohmann::json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nullptr;
@@ -449,6 +447,8 @@ nlohmann::json read_json(const std::string& path) {
     return nullptr;
   }
 }
+
+namespace {
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -583,6 +583,8 @@ std::string bar(double frac) {
   return "[" + std::string(n, '#') + std::string(20 - n, '.') + "]";
 }
 
+}  // namespace
+
 std::string case_stem(const std::string& case_path) {
   fs::path p = fs::path(case_path).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
@@ -590,6 +592,8 @@ std::string case_stem(const std::string& case_path) {
   const std::string s = p.filename().string();
   return s.empty() ? "case" : s;
 }
+
+namespace {
 
 std::string run_result_text(const FlutterRun& r, double seconds) {
   std::string t;
@@ -931,7 +935,7 @@ SearchOutcome search_flutter(SweepContext& ctx, const SearchOptions& so,
     const SearchStep st = next_search_step(runs, so);
     out.step = st;
     if (st.kind != SearchStep::Kind::Run) break;
-    fmt::print("{}search: running V_f = {}\n", prefix, fmt::join(st.next, ", "));
+    fmt::print("{}search: running V_f = {:.4f}\n", prefix, fmt::join(st.next, ", "));
     std::fflush(stdout);
     std::vector<FlutterRun> got = run_batch(ctx, st.next, prefix);
     for (auto& r : got) runs.push_back(std::move(r));

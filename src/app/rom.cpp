@@ -21,19 +21,7 @@
 
 namespace sg::app {
 
-namespace fs = std::filesystem;
-
 namespace {
-
-nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
 
 // The columns of a history.csv by name.
 std::map<std::string, std::vector<double>> read_columns(const std::string& path) {
@@ -114,9 +102,7 @@ int run_rom(const RomOptions& o) {
   else
     for (double m : parse_vf_list(o.machs))
       machs.push_back(find_condition(table, m, base.aeroelastic.conditions, "--machs").mach);
-  std::string stem = fs::path(o.case_path).lexically_normal().filename().string();
-  if (stem.empty()) stem = fs::path(o.case_path).lexically_normal().parent_path().filename();
-  const std::string dir = o.output.empty() ? "results/rom_" + stem : o.output;
+  const std::string dir = o.output.empty() ? "results/rom_" + case_stem(o.case_path) : o.output;
   prepare_output_dir(dir);
   const int n = base.aeroelastic.n_modes;
   const auto t0 = std::chrono::steady_clock::now();
@@ -148,8 +134,8 @@ int run_rom(const RomOptions& o) {
       rs.push_back(fmt::format("aeroelastic.pulse_mode={}", j));
       std::string key;
       for (const auto& s : rs) key += s + "\n";
-      const nlohmann::json rec = read_json_file(rdir + "/rom_run.json");
-      nlohmann::json s = read_json_file(rdir + "/summary.json");
+      const nlohmann::json rec = read_json(rdir + "/rom_run.json");
+      nlohmann::json s = read_json(rdir + "/summary.json");
       const bool reuse = !o.rerun && rec.is_object() && rec.value("sets", "") == key &&
                          s.is_object() && s.contains("aeroelastic") && !s.contains("stopped");
       if (!reuse) {
@@ -177,7 +163,7 @@ int run_rom(const RomOptions& o) {
         run_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
         ++runs_done;
         write_file_atomic(rdir + "/rom_run.json", nlohmann::json{{"sets", key}}.dump() + "\n");
-        s = read_json_file(rdir + "/summary.json");
+        s = read_json(rdir + "/summary.json");
       } else {
         fmt::print("[M={:.3f} mode {}/{}] reused {}\n", mach, j, n, rdir);
         --runs_total;
@@ -272,7 +258,7 @@ int run_rom(const RomOptions& o) {
     nlohmann::json j = {{"case", o.case_path}, {"method", "reduced-order"}, {"points", points}};
     // The time-domain points of a boundary directory, beside.
     if (!o.compare.empty()) {
-      const nlohmann::json b = read_json_file(o.compare + "/boundary.json");
+      const nlohmann::json b = read_json(o.compare + "/boundary.json");
       if (b.is_object() && b.contains("points"))
         for (const auto& p : b["points"]) j["points"].push_back(p);
     }

@@ -66,6 +66,11 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
 void add_search_options(CLI::App& f, SearchOptions& s, std::vector<double>& range);
 // o.search with o.range applied.
 SearchOptions search_options(const FlutterOptions& o);
+// A JSON file, null if absent or unreadable.
+nlohmann::json read_json(const std::string& path);
+// The name of a case for output directories: cases/agard445 and cases/agard445/case.toml give
+// "agard445".
+std::string case_stem(const std::string& case_path);
 // "1m05s"
 std::string clock_text(double seconds);
 
