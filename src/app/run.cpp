@@ -4,6 +4,7 @@
 #include "app/signals.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -151,9 +152,27 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
     modes.push_back(e);
   }
   nlohmann::json r{{"modes", modes}};
-  // The response of mode 1 (first bending, the flutter mode's main part) decides.
+  // The response of mode 1 (first bending, the flutter mode's main part) decides. The scatter of
+  // its damping: the change when the first half of the identified window is dropped too (the
+  // record from (1 + skip)/2 on), which a clean damped oscillation does not feel.
   if (!modes.empty() && modes[0].contains("zeta")) {
     r["damping"] = modes[0]["zeta"];
+    std::vector<double> late;
+    for (std::size_t k = (first + steps.size()) / 2; k < steps.size(); ++k)
+      late.push_back(steps[k].structure[0]);
+    try {
+      structure::IdentifyOptions opt;
+      opt.n_modes = 2;
+      const auto fit = structure::identify_modes(late, dt_s, opt);
+      const double f0 = modes[0]["freq_hz"].get<double>();
+      const auto near = std::min_element(fit.begin(), fit.end(), [&](const auto& a, const auto& b) {
+        return std::abs(a.damped_freq_hz - f0) < std::abs(b.damped_freq_hz - f0);
+      });
+      if (near != fit.end() && std::abs(near->damped_freq_hz - f0) <= 0.05 * f0)
+        r["damping_scatter"] = std::abs(near->zeta - modes[0]["zeta"].get<double>());
+    } catch (const std::exception&) {
+      // too short a record: no scatter estimate
+    }
     r["freq_hz"] = modes[0]["freq_hz"];
     r["freq_ratio"] = 2 * std::numbers::pi * modes[0]["freq_hz"].get<double>() / omega_alpha;
   }
@@ -264,6 +283,10 @@ int run_unsteady(driver::Session& session, const std::string& out, bool quiet,
     j["dt_seconds"] = ae->dt_seconds;
     j["steps"] = r.steps.size();
     j["modes_source"] = a.modes;
+    if (a.pulse_mode > 0)
+      j["pulse"] = {{"mode", a.pulse_mode},
+                    {"amplitude", a.pulse_amplitude},
+                    {"sigma_s", a.pulse_width > 0 ? a.pulse_width : 3 * ae->dt_seconds}};
     s["aeroelastic"] = j;
     s["unsteady"] = true;
     s["wall_method"] = wall_method_name(up.method);

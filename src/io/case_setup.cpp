@@ -10,10 +10,12 @@
 #include "gridgen/wing.hpp"
 #include "gridio/cgns_io.hpp"
 #include "gridio/plot3d.hpp"
+#include "io/conditions.hpp"
 #include "io/files.hpp"
 #include "mesh/layout.hpp"
 #include "solver/operator.hpp"
 #include "structure/nastran.hpp"
+#include "structure/rom.hpp"
 #include "structure/plate.hpp"
 
 namespace sg {
@@ -232,7 +234,18 @@ coupling::ModalWall make_modal_wall(const CaseConfig& c, const AeroelasticSetup&
   structure::TpsOptions tps;
   tps.plane_axes = {0, 2};  // the planform plane of the solver frame (x, span)
   try {
-    return coupling::ModalWall(ae.model, grid, fine, ae.scales, ae.start, tps);
+    coupling::ModalWall wall(ae.model, grid, fine, ae.scales, ae.start, tps);
+    if (const AeroelasticConfig& a = c.aeroelastic; a.pulse_mode > 0) {
+      // A forced-motion run of the reduced-order model: a Gaussian pulse of one mode.
+      structure::GaussianPulse pulse;
+      pulse.mode = a.pulse_mode - 1;
+      pulse.amplitude = a.pulse_amplitude;
+      pulse.sigma = a.pulse_width > 0 ? a.pulse_width : 3 * ae.dt_seconds;
+      pulse.t0 = 6 * pulse.sigma;
+      const int n = a.n_modes;
+      wall.set_prescribed([pulse, n](double t) { return pulse.at(t, n); });
+    }
+    return wall;
   } catch (const InputError& e) {
     input_error(
         "{}: aeroelastic.modes = {} (the spline's source points are its nodes, in the order of "
@@ -259,13 +272,6 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
       }
     model = structure::agard445_modal_model(spec, nodes);
   } else {
-    // "@data/..." is the repository's data/; another relative path is the case file's.
-    auto resolve = [&](const std::string& p) {
-      const std::string tag = "@data/";
-      if (p.rfind(tag, 0) == 0) return std::string(STILLGRID_DATA_DIR) + "/" + p.substr(tag.size());
-      if (std::filesystem::path(p).is_absolute()) return p;
-      return (std::filesystem::path(c.file).parent_path() / p).string();
-    };
     const bool nastran = structure::is_nastran_modes(a.modes);
     if (nastran && a.nodes.empty())
       input_error(
@@ -277,8 +283,9 @@ AeroelasticSetup make_aeroelastic(const CaseConfig& c) {
           "{}: aeroelastic.nodes = {}: only NASTRAN modes (a .f06 or .pch file) take it; the "
           "modal directory {} has its own nodes.csv",
           c.file, a.nodes, a.modes);
-    model = nastran ? structure::read_nastran_modes(resolve(a.modes), resolve(a.nodes))
-                    : structure::read_modal(resolve(a.modes));
+    model = nastran ? structure::read_nastran_modes(resolve_case_path(a.modes, c.file),
+                                                    resolve_case_path(a.nodes, c.file))
+                    : structure::read_modal(resolve_case_path(a.modes, c.file));
   }
   if (int(model.modes.size()) < a.n_modes)
     input_error("aeroelastic.n_modes = {}: the modal data {} has only {} modes", a.n_modes, a.modes,
