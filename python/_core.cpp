@@ -8,8 +8,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "app/boundary.hpp"
 #include "app/flutter.hpp"
+#include "app/rom.hpp"
 #include "app/run.hpp"
+#include "app/sweep.hpp"
 #include "core/error.hpp"
 #include "driver/session.hpp"
 #include "io/config.hpp"
@@ -106,7 +109,7 @@ PYBIND11_MODULE(_core, m) {
       "Runs a case as `stillgrid run` does; returns (exit status, output directory).");
   m.def(
       "run_flutter",
-      [](const std::string& case_path, const std::string& vf,
+      [](const std::string& case_path, const std::optional<std::string>& vf,
          const std::vector<std::string>& overrides, const std::string& output, int jobs,
          bool rerun) {
         sg::app::FlutterOptions o;
@@ -123,8 +126,47 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("case"), py::arg("vf"), py::arg("overrides") = std::vector<std::string>{},
       py::arg("output") = "", py::arg("jobs") = 0, py::arg("rerun") = false,
-      "Runs a flutter sweep as `stillgrid flutter` does; returns (exit status, directory).");
+      "Runs a flutter sweep (vf: a list) or, with vf None, the automatic search, as `stillgrid "
+      "flutter` does; returns (exit status, directory).");
+  m.def(
+      "run_boundary",
+      [](const std::string& case_path, const std::string& methods, const std::string& machs,
+         const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
+        sg::app::BoundaryOptions o;
+        o.flutter.case_path = case_path;
+        o.flutter.overrides = overrides;
+        o.flutter.output = output;
+        o.flutter.rerun = rerun;
+        o.flutter.executable = STILLGRID_EXE;
+        o.flutter.command = "stillgrid boundary " + case_path;
+        o.methods = methods;
+        o.machs = machs;
+        return sg::app::run_boundary(o);
+      },
+      py::arg("case"), py::arg("methods") = "both", py::arg("machs") = "",
+      py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = "",
+      py::arg("rerun") = false,
+      "The flutter boundary over the case's conditions table, as `stillgrid boundary` runs it; "
+      "returns its exit status.");
+  m.def(
+      "run_rom",
+      [](const std::string& case_path, const std::string& machs,
+         const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
+        sg::app::RomOptions o;
+        o.case_path = case_path;
+        o.machs = machs;
+        o.overrides = overrides;
+        o.output = output;
+        o.rerun = rerun;
+        return sg::app::run_rom(o);
+      },
+      py::arg("case"), py::arg("machs") = "", py::arg("overrides") = std::vector<std::string>{},
+      py::arg("output") = "", py::arg("rerun") = false,
+      "The reduced-order flutter points, as `stillgrid rom` computes them; returns its exit "
+      "status.");
   m.attr("executable") = STILLGRID_EXE;
+  m.def("case_stem", &sg::app::case_stem,
+        "The name results/<kind>_<name> directories take from a case path.");
 
   py::class_<Session>(m, "Session", "A case as a solver object (src/driver/session.hpp).")
       .def(py::init<const std::string&, const std::vector<std::string>&>(), py::arg("case"),

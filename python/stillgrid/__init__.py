@@ -85,16 +85,45 @@ def run(case, overrides=None, output=None, restart=None, quiet=True):
     return read_results(directory, code)
 
 
-def flutter(case, vf, overrides=None, output=None, jobs=0, rerun=False):
-    """A flutter sweep as ``stillgrid flutter`` runs it (one child run per V_f, in parallel);
-    returns its summary.json as a dict. `vf`: a list of speed indices."""
-    text = vf if isinstance(vf, str) else ",".join(f"{v:g}" for v in vf)
+def flutter(case, vf=None, overrides=None, output=None, jobs=0, rerun=False):
+    """The flutter point as ``stillgrid flutter`` finds it: without `vf` the automatic search for
+    the zero of the damping, with `vf` (a list of speed indices) that sweep; one child run per
+    V_f, in parallel. Returns its summary.json as a dict, with "exit_code"."""
+    text = None if vf is None else vf if isinstance(vf, str) else ",".join(f"{v:g}" for v in vf)
     code, directory = _core.run_flutter(str(case), text, _overrides(overrides), output or "",
                                         jobs, rerun)
     with open(os.path.join(directory, "summary.json")) as f:
         summary = json.load(f)
     summary["exit_code"] = code
     return summary
+
+
+def boundary(case, methods="both", machs=None, overrides=None, output=None, rerun=False):
+    """The flutter boundary over the case's conditions table, as ``stillgrid boundary`` runs it
+    (an automatic search per Mach number and wall method; resumable). Returns boundary.json as a
+    dict, with "exit_code". `machs`: a subset of the table's Mach numbers."""
+    m = "" if machs is None else ",".join(f"{x:g}" for x in machs)
+    code = _core.run_boundary(str(case), methods, m, _overrides(overrides), output or "", rerun)
+    return _summary(output, "boundary", case, "boundary.json", code)
+
+
+def rom(case, machs=None, overrides=None, output=None, rerun=False):
+    """The reduced-order flutter points (pulse runs, identified aerodynamics, root locus), as
+    ``stillgrid rom`` computes them. Returns its boundary.json as a dict, with "exit_code"."""
+    m = "" if machs is None else ",".join(f"{x:g}" for x in machs)
+    code = _core.run_rom(str(case), m, _overrides(overrides), output or "", rerun)
+    return _summary(output, "rom", case, "boundary.json", code)
+
+
+def _summary(output, kind, case, name, code):
+    directory = output or os.path.join("results", f"{kind}_{_core.case_stem(str(case))}")
+    path = os.path.join(directory, name)
+    result = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            result = json.load(f)
+    result["exit_code"] = code
+    return result
 
 
 class Session(_Session):

@@ -52,6 +52,6 @@ def test_checkpoint_continues_bit_for_bit(steady_checkpoint, tmp_path):
 
 
 def test_checkpoint_of_another_case_is_refused(steady_checkpoint):
-    s = stillgrid.Session(CASE, OVER + ["flow.mach=0.9"])
-    with pytest.raises(stillgrid.InputError, match="flow.mach"):
+    s = stillgrid.Session(CASE, OVER + ["solver.cfl=4"])
+    with pytest.raises(stillgrid.InputError, match="solver.cfl"):
         s.read_checkpoint(steady_checkpoint)

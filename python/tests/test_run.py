@@ -52,3 +52,10 @@ def test_wall_motion_of_the_wrong_shape(root):
         s.set_wall_motion(np.zeros((n - 1, 3)), np.zeros((n - 1, 3)))
     with pytest.raises(stillgrid.InputError, match="shape"):
         s.set_wall_motion(np.zeros(n), np.zeros(n))
+
+
+def test_boundary_and_rom_bad_input_is_an_input_error(root, tmp_path):
+    with pytest.raises(stillgrid.InputError, match="methods"):
+        stillgrid.boundary("cases/agard445", methods="sideways", output=str(tmp_path / "b"))
+    with pytest.raises(stillgrid.InputError, match="1.5"):
+        stillgrid.rom("cases/agard445", machs=[1.5], output=str(tmp_path / "r"))

@@ -15,8 +15,8 @@
 #include "mesh/layout.hpp"
 #include "solver/operator.hpp"
 #include "structure/nastran.hpp"
-#include "structure/rom.hpp"
 #include "structure/plate.hpp"
+#include "structure/rom.hpp"
 
 namespace sg {
 
