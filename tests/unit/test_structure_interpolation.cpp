@@ -81,8 +81,7 @@ TEST(StructureTps, VirtualWorkIdentity) {
 }
 
 TEST(StructureTps, PlaneAxesAndModalModel) {
-  const std::filesystem::path ref =
-      std::filesystem::path(STILLGRID_DATA_DIR) / "agard445_modes";
+  const std::filesystem::path ref = std::filesystem::path(STILLGRID_DATA_DIR) / "agard445_modes";
   const ModalModel file = read_modal(ref);
   const auto tgt = scatter(100, 7, 0);
   const ModalModel a = interpolate_modes(file, tgt, {{0, 1}, 0});
