@@ -100,6 +100,27 @@ CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char
   return b;
 }
 
+ConditionsStudy read_conditions_study(const std::string& case_path,
+                                      const std::vector<std::string>& overrides,
+                                      const std::string& linear, const std::string& machs,
+                                      const std::string& what) {
+  ConditionsStudy s{load_case(case_path, overrides), {}, {}, {}};
+  const AeroelasticConfig& a = s.c.aeroelastic;
+  if (!a.enabled || a.conditions.empty())
+    input_error(
+        "{}: {} needs an aeroelastic case with aeroelastic.conditions (a table of Mach "
+        "numbers and mass ratios)",
+        s.c.file, what);
+  s.table = read_flutter_conditions(resolve_case_path(a.conditions, s.c.file));
+  if (!linear.empty()) s.linear = read_flutter_conditions(resolve_case_path(linear, ""), false);
+  if (machs.empty())
+    for (const auto& r : s.table) s.machs.push_back(r.mach);
+  else
+    for (double m : parse_vf_list(machs))
+      s.machs.push_back(find_condition(s.table, m, a.conditions, "--machs").mach);
+  return s;
+}
+
 int run_boundary(const BoundaryOptions& o) {
   const FlutterOptions& f = o.flutter;
   if (f.jobs < 0) input_error("--jobs {}: expected a positive number of parallel runs", f.jobs);
@@ -112,26 +133,12 @@ int run_boundary(const BoundaryOptions& o) {
                     own);
   }
   const std::vector<std::string> methods = method_list(o.methods);
-  const CaseConfig c = load_case(f.case_path, f.overrides);
-  if (!c.aeroelastic.enabled || c.aeroelastic.conditions.empty())
-    input_error(
-        "{}: the boundary needs an aeroelastic case with aeroelastic.conditions (a table "
-        "of Mach numbers and mass ratios)",
-        c.file);
-  const std::string table_path = resolve_case_path(c.aeroelastic.conditions, c.file);
-  const std::vector<FlutterCondition> table = read_flutter_conditions(table_path);
-  std::vector<FlutterCondition> linear;
-  if (!o.linear.empty()) linear = read_flutter_conditions(resolve_case_path(o.linear, ""), false);
-  std::vector<double> machs;
-  if (o.machs.empty()) {
-    for (const auto& r : table) machs.push_back(r.mach);
-  } else {
-    for (double m : parse_vf_list(o.machs)) {
-      if (!row_at(table, m))
-        find_condition(table, m, c.aeroelastic.conditions, "--machs");  // throws, listing them
-      machs.push_back(row_at(table, m)->mach);
-    }
-  }
+  const ConditionsStudy study =
+      read_conditions_study(f.case_path, f.overrides, o.linear, o.machs, "the boundary");
+  const CaseConfig& c = study.c;
+  const std::vector<FlutterCondition>& table = study.table;
+  const std::vector<FlutterCondition>& linear = study.linear;
+  const std::vector<double>& machs = study.machs;
   const std::string dir =
       f.output.empty() ? "results/boundary_" + case_stem(f.case_path) : f.output;
   prepare_output_dir(dir);

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "app/flutter.hpp"
+#include "io/conditions.hpp"
+#include "io/config.hpp"
 
 namespace CLI {
 class App;
@@ -27,6 +29,21 @@ struct BoundaryOptions {
 };
 
 CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char** argv);
+
+// What a study over a case's conditions table reads (stillgrid boundary, stillgrid rom): the
+// case, its table, the linear-theory table (`linear`: a path, or empty for none) and the Mach
+// numbers to run (`machs`: a comma-separated subset of the table, or empty for every row).
+// InputError naming the case when it has no aeroelastic.conditions (`what` names the study), or
+// naming --machs for a Mach number the table lacks.
+struct ConditionsStudy {
+  CaseConfig c;
+  std::vector<FlutterCondition> table, linear;
+  std::vector<double> machs;
+};
+ConditionsStudy read_conditions_study(const std::string& case_path,
+                                      const std::vector<std::string>& overrides,
+                                      const std::string& linear, const std::string& machs,
+                                      const std::string& what);
 int run_boundary(const BoundaryOptions& o);
 
 // ---- pure logic --------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/boundary.hpp"
 #include "app/flutter.hpp"
 #include "app/run.hpp"
 #include "app/sweep.hpp"
@@ -81,27 +82,17 @@ int run_rom(const RomOptions& o) {
     input_error("--range: expected 0 < low < high");
   if (!(o.duration > 0)) input_error("--duration {}: expected a positive time", o.duration);
   if (o.lags < 1 || o.lags > 12) input_error("--lags {}: expected 1 to 12", o.lags);
-  const CaseConfig base = load_case(o.case_path, o.overrides);
-  if (!base.aeroelastic.enabled || base.aeroelastic.conditions.empty())
-    input_error(
-        "{}: the reduced-order boundary needs an aeroelastic case with "
-        "aeroelastic.conditions",
-        base.file);
-  const auto table =
-      read_flutter_conditions(resolve_case_path(base.aeroelastic.conditions, base.file));
-  std::vector<FlutterCondition> linear;
-  if (!o.linear.empty()) linear = read_flutter_conditions(resolve_case_path(o.linear, ""), false);
+  const ConditionsStudy study = read_conditions_study(o.case_path, o.overrides, o.linear, o.machs,
+                                                      "the reduced-order boundary");
+  const CaseConfig& base = study.c;
+  const std::vector<FlutterCondition>& table = study.table;
+  const std::vector<FlutterCondition>& linear = study.linear;
   auto row = [](const std::vector<FlutterCondition>& t, double m) -> const FlutterCondition* {
     for (const auto& c : t)
       if (std::abs(c.mach - m) <= 5e-4) return &c;
     return nullptr;
   };
-  std::vector<double> machs;
-  if (o.machs.empty())
-    for (const auto& r : table) machs.push_back(r.mach);
-  else
-    for (double m : parse_vf_list(o.machs))
-      machs.push_back(find_condition(table, m, base.aeroelastic.conditions, "--machs").mach);
+  const std::vector<double>& machs = study.machs;
   const std::string dir = o.output.empty() ? "results/rom_" + case_stem(o.case_path) : o.output;
   prepare_output_dir(dir);
   const int n = base.aeroelastic.n_modes;
