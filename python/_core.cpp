@@ -98,11 +98,8 @@ PYBIND11_MODULE(_core, m) {
         o.quiet = quiet;
         o.program = STILLGRID_EXE;
         const int code = sg::app::run_case(o);
-        const std::string dir = !restart.empty() ? restart
-                                : !output.empty()
-                                    ? output
-                                    : "results/" + sg::load_case(case_path, overrides).name;
-        return py::make_tuple(code, dir);
+        return py::make_tuple(code,
+                              sg::app::run_output_dir(o, sg::load_case(case_path, overrides).name));
       },
       py::arg("case"), py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = "",
       py::arg("restart") = "", py::arg("quiet") = true,

@@ -345,6 +345,10 @@ int run_unsteady(driver::Session& session, const std::string& out, bool quiet,
 
 }  // namespace
 
+std::string run_output_dir(const RunOptions& o, const std::string& case_name) {
+  return !o.restart.empty() ? o.restart : o.output.empty() ? "results/" + case_name : o.output;
+}
+
 int run_case(const RunOptions& o) {
   namespace fs = std::filesystem;
   StopSignals signals;  // from the start: a signal while the grid is built stops after cycle 1
@@ -356,7 +360,7 @@ int run_case(const RunOptions& o) {
         "--restart {} with --output {}: a restart writes into the directory it continues; leave "
         "out --output",
         o.restart, o.output);
-  const std::string out = restart ? o.restart : o.output.empty() ? "results/" + c.name : o.output;
+  const std::string out = run_output_dir(o, c.name);
   const std::string ckpath = out + "/checkpoint.bin";
   std::optional<Checkpoint> ck;
   if (restart) {

@@ -19,4 +19,7 @@ struct RunOptions {
 // InputError (exit code 1 in main).
 int run_case(const RunOptions& o);
 
+// The directory a run writes: --restart's, else --output, else results/<case name>.
+std::string run_output_dir(const RunOptions& o, const std::string& case_name);
+
 }  // namespace sg::app
