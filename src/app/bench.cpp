@@ -158,14 +158,6 @@ FlowParams bench_flow(DissipationParams::Kind kind) {
   return fp;
 }
 
-// One residual evaluation as multigrid and the dissipative RK stages need it: ghosts and
-// pressure, spectral radii and scaling, convective and dissipative parts (β = 1).
-void evaluate_residual(Level& lv, const FlowParams& fp) {
-  fill_ghosts(lv, fp);
-  spectral_radii(lv, fp);
-  residual(lv, fp, true, 1.0);
-}
-
 std::vector<Field> snapshot(const Level& lv) {
   std::vector<Field> s;
   for (const auto& b : lv.blocks) s.push_back(b.W);
@@ -294,8 +286,8 @@ Timings time_solver(Multigrid& mg, const FlowParams& fp, const FlowParams& fp_sc
   Timings t;
   // Best of many: with two threads one descheduled thread stalls the other at every barrier, and
   // an evaluation takes only tens of milliseconds.
-  t.residual = per_cell(best_seconds(20, [&] { evaluate_residual(lv, fp); }), 1);
-  t.residual_scalar = per_cell(best_seconds(10, [&] { evaluate_residual(lv, fp_scalar); }), 1);
+  t.residual = per_cell(best_seconds(20, [&] { evaluate(lv, fp); }), 1);
+  t.residual_scalar = per_cell(best_seconds(10, [&] { evaluate(lv, fp_scalar); }), 1);
   // One stage = one fifth of a full RK cycle: the cycle's once-per-cycle work (copy to W0,
   // spectral radii, time step, RMS) is shared out over its five stages, three of which evaluate
   // the dissipation.
@@ -443,7 +435,7 @@ int run_kernels(const BenchOptions& o, int n, int all) {
   ctx.start = snapshot(ctx.lv);
   // Every array a kernel reads filled once, so that each kernel can run on its own.
   Level& lv = ctx.lv;
-  evaluate_residual(lv, ctx.fp);
+  evaluate(lv, ctx.fp);
   local_time_step(lv, ctx.rk);
   for (auto& b : lv.blocks)
     for (int q = 0; q < NVAR; ++q)

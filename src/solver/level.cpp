@@ -29,10 +29,10 @@ namespace {
 // Copy list for one connection side: each ghost cell of a (depths 1, 2) and the interior cell of b
 // it coincides with. Cell centres in doubled index coordinates, c2 = 2c + 1, map exactly through
 // b2 = 2 b_begin + T (c2 − 2 a_begin).
-ConnectionCopy make_copy(const Connection& cn, const std::vector<FlowBlock>& blocks) {
+par::HaloCopy make_copy(const Connection& cn, const std::vector<FlowBlock>& blocks) {
   const Layout& la = blocks[cn.block_a].lay();
   const Layout& lb = blocks[cn.block_b].lay();
-  ConnectionCopy cc;
+  par::HaloCopy cc;
   cc.block_a = cn.block_a;
   cc.block_b = cn.block_b;
   for (int d = 0; d < 3; ++d) cc.dir_map[d] = std::abs(cn.transform[d]) - 1;
@@ -111,7 +111,7 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
     bf.name = p.name;
     lv.boundaries.push_back(std::move(bf));
   }
-  for (const auto& c : conns) lv.connections.push_back(make_copy(c, lv.blocks));
+  for (const auto& c : conns) lv.halo.copies.push_back(make_copy(c, lv.blocks));
   set_uniform(lv, init, gas);
   return lv;
 }

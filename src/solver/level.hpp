@@ -9,6 +9,7 @@
 #include "bc/ghost.hpp"
 #include "mesh/grid.hpp"
 #include "mesh/metrics.hpp"
+#include "par/halo.hpp"
 #include "solver/field.hpp"
 
 namespace sg {
@@ -50,14 +51,6 @@ struct BoundaryFaces {
   std::vector<real> displaced_area;
 };
 
-// Ghost cells of block a filled from interior cells of block b: dst[a] ← src[b]. dir_map maps a's
-// grid directions to b's (for directional quantities such as spectral radii).
-struct ConnectionCopy {
-  int block_a = 0, block_b = 0;
-  std::vector<long> dst, src;
-  std::array<int, 3> dir_map{0, 1, 2};
-};
-
 struct FlowBlock {
   BlockGeometry geo;
   Field W, W0, Rc, Rd, R;                  // state, stage start, residual parts (R: scratch)
@@ -75,7 +68,7 @@ struct FlowBlock {
 struct Level {
   std::vector<FlowBlock> blocks;
   std::vector<BoundaryFaces> boundaries;
-  std::vector<ConnectionCopy> connections;
+  par::Halo halo;  // the ghost cells copied across block connections
   std::vector<BoundaryPatch> patches;  // topology at this level's resolution
   std::vector<Connection> topology;
   long cells = 0;

@@ -227,12 +227,6 @@ void restrict_residual(const Level& f, Level& c) {
   }
 }
 
-void evaluate_residual(Level& lv, const FlowParams& fp) {
-  fill_ghosts(lv, fp);
-  spectral_radii(lv, fp);
-  residual(lv, fp, true, 1.0);
-}
-
 }  // namespace
 
 void Multigrid::prolongate_correction(int l) {
@@ -265,10 +259,7 @@ void Multigrid::prolongate(int l, bool correction) {
       for (int l2 = 0; l2 < v.nl; ++l2)
         for (int q = 0; q < NVAR; ++q) b.R.c[q][v.ghost(l2, m, 1)] = b.R.c[q][v.interior(l2, m, 1)];
   }
-  for (const auto& cc : c.connections)
-    for (int q = 0; q < NVAR; ++q)
-      for (std::size_t n = 0; n < cc.dst.size(); ++n)
-        c.blocks[cc.block_a].R.c[q][cc.dst[n]] = c.blocks[cc.block_b].R.c[q][cc.src[n]];
+  par::exchange(c.halo, NVAR, [&](int b, int q) { return c.blocks[b].R.c[q].data(); });
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
     FlowBlock& fb = f.blocks[ib];
     const FlowBlock& cb = c.blocks[ib];
@@ -322,8 +313,8 @@ real Multigrid::cycle_at(int l) {
   Level& c = lv_[l + 1];
   restrict_solution(l);
   for (auto& b : c.blocks) b.Wstart = b.W;
-  evaluate_residual(lv_[l], fp_[l]);
-  evaluate_residual(c, fp_[l + 1]);
+  evaluate(lv_[l], fp_[l]);
+  evaluate(c, fp_[l + 1]);
   restrict_residual(lv_[l], c);
   for (int g = 0; g < mp_.gamma; ++g) cycle_at(l + 1);
   prolongate_correction(l);
@@ -332,7 +323,7 @@ real Multigrid::cycle_at(int l) {
 }
 
 real Multigrid::full_multigrid_start(int cycles) {
-  evaluate_residual(lv_[0], fp_[0]);
+  evaluate(lv_[0], fp_[0]);
   const real r0 = density_residual_rms(lv_[0]);
   if (cycles <= 0 || levels() == 1) return r0;
   for (int l = 0; l + 1 < levels(); ++l) restrict_solution(l);

@@ -94,12 +94,7 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
         break;
     }
   }
-  for (const auto& cc : lv.connections) {
-    Field& dst = lv.blocks[cc.block_a].W;
-    const Field& src = lv.blocks[cc.block_b].W;
-    for (int c = 0; c < NVAR; ++c)
-      for (std::size_t n = 0; n < cc.dst.size(); ++n) dst.c[c][cc.dst[n]] = src.c[c][cc.src[n]];
-  }
+  par::exchange(lv.halo, NVAR, [&](int b, int q) { return lv.blocks[b].W.c[q].data(); });
   for (auto& b : lv.blocks) {
     const long n = b.lay().size;
     const real gm1 = fp.gas.gamma - 1;
@@ -236,17 +231,8 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
         }
     });
   }
-  for (const auto& cc : lv.connections) {
-    FlowBlock& a = lv.blocks[cc.block_a];
-    const FlowBlock& b = lv.blocks[cc.block_b];
-    for (int d = 0; d < 3; ++d) {
-      const int db = cc.dir_map[d];
-      for (std::size_t n = 0; n < cc.dst.size(); ++n) {
-        a.lam[d][cc.dst[n]] = b.lam[db][cc.src[n]];
-        a.scale[d][cc.dst[n]] = b.scale[db][cc.src[n]];
-      }
-    }
-  }
+  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.blocks[b].lam[d].data(); });
+  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.blocks[b].scale[d].data(); });
 }
 
 namespace {
@@ -594,6 +580,12 @@ void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
     }
     sweeps(b, fp, dissipation, active);
   }
+}
+
+void evaluate(Level& lv, const FlowParams& fp, const Evaluation& e) {
+  fill_ghosts(lv, fp);
+  if (e.radii) spectral_radii(lv, fp);
+  residual(lv, fp, e.dissipation, e.beta);
 }
 
 const char* kernel_isa() {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "par/reduce.hpp"
 
 namespace sg {
 
@@ -98,11 +99,12 @@ void smooth_residual(Level& lv, const RkParams& rk) {
 }
 
 real density_residual_rms(const Level& lv) {
-  real sum = 0;
-  for (const auto& b : lv.blocks) {
+  // Per block, per line of cells, in a fixed order (par/reduce.hpp).
+  const real sum = par::sum_parts<real>(int(lv.blocks.size()), [&](int ib) {
+    const FlowBlock& b = lv.blocks[ib];
     const Layout& L = b.lay();
     const int lines = L.n.j * L.n.k;
-    sum += par::sum_lines<real>(lines, L.interior().count(), [&](int line) {
+    return par::sum_lines<real>(lines, L.interior().count(), [&](int line) {
       const int j = line % L.n.j, k = line / L.n.j;
       real s = 0;
       for (int i = 0; i < L.n.i; ++i) {
@@ -112,7 +114,7 @@ real density_residual_rms(const Level& lv) {
       }
       return s;
     });
-  }
+  });
   return std::sqrt(sum / real(lv.cells));
 }
 
@@ -121,14 +123,12 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
   for (auto& b : lv.blocks) b.W0 = b.W;
   real rms = 0;
   for (int q = 0; q < 5; ++q) {
-    fill_ghosts(lv, fp);
-    const bool diss = rk_beta[q] > 0;
+    // λ and φ from the state at the start of the cycle, the dissipation at stages 1, 3 and 5.
+    evaluate(lv, fp, {.radii = q == 0, .dissipation = rk_beta[q] > 0, .beta = rk_beta[q]});
     if (q == 0) {
-      spectral_radii(lv, fp);
       local_time_step(lv, rk);
+      rms = density_residual_rms(lv);
     }
-    residual(lv, fp, diss, rk_beta[q]);
-    if (q == 0) rms = density_residual_rms(lv);
     for (auto& b : lv.blocks) {
       const Layout& L = b.lay();
       par::for_each(L.interior(), [&](int i, int j, int k) {

@@ -275,10 +275,10 @@ TEST(WingGrid, ConnectionGhostsAreTheCellsAcrossTheCut) {
     const FlowBlock& b = lv.blocks[0];
     const Layout& L = b.lay();
     const int r = 1 << lev;
-    ASSERT_EQ(lv.connections.size(), 4u);
+    ASSERT_EQ(lv.halo.copies.size(), 4u);
     std::size_t sheet_ghosts = 0;
-    for (std::size_t n = 0; n < lv.connections.size(); ++n) {
-      const ConnectionCopy& cc = lv.connections[n];
+    for (std::size_t n = 0; n < lv.halo.copies.size(); ++n) {
+      const par::HaloCopy& cc = lv.halo.copies[n];
       const Connection& cn = lv.topology[n];
       const long cells_along =
           long(cn.range_a.end.i - cn.range_a.begin.i) * (cn.range_a.end.k - cn.range_a.begin.k);
