@@ -437,9 +437,10 @@ int run_kernels(const BenchOptions& o, int n, int all) {
   Level& lv = ctx.lv;
   evaluate(lv, ctx.fp);
   local_time_step(lv, ctx.rk);
-  for (auto& b : lv.blocks)
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib)
     for (int q = 0; q < NVAR; ++q)
-      for (long c = 0; c < b.lay().size; ++c) b.R.c[q][c] = b.Rc.c[q][c] - b.Rd.c[q][c];
+      for (long c = 0; c < lv.blocks[ib].lay().size; ++c)
+        lv.op[ib].R.c[q][c] = lv.op[ib].Rc.c[q][c] - lv.op[ib].Rd.c[q][c];
 
   const FlowParams &fp = ctx.fp, &fps = ctx.fp_scalar;
   register_kernel(

@@ -447,7 +447,7 @@ Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash,
 }
 
 void restore_flow(const Checkpoint& ck, Multigrid& mg) {
-  for (std::size_t ib = 0; ib < ck.W.size(); ++ib) mg.fine().blocks[ib].W = ck.W[ib];
+  mg.set_solution(ck.W);
   mg.set_circulation(ck.circulation);
 }
 

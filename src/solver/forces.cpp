@@ -11,27 +11,29 @@ namespace sg {
 
 namespace {
 
-// Calls f(S, p, centre, patch) for every face of wall patch bf: S the face area vector into the
+// Calls f(S, p, centre, patch) for every face of wall patch ip: S the face area vector into the
 // fluid (the grid face, or on a transpiration wall the displaced normal on the mean face area,
 // docs/theory.md §7), p the first interior cell's pressure (with the second-order wall carried to
 // the displaced wall, §7b), from its state (the loads need no fill_ghosts before them, and a
 // state just restored from a checkpoint gives the same loads).
 template <class F>
-void each_face(const Level& lv, const BoundaryFaces& bf, const Gas& gas, F&& f) {
+void each_face(const Level& lv, int ip, const Gas& gas, F&& f) {
+  const BoundaryFaces& bf = lv.boundaries[ip];
+  const BoundaryMotion& mo = lv.motion[ip];
   const FlowBlock& b = lv.blocks[bf.view.block];
   const FaceView& v = bf.view;
   const int d = side_dir(v.side);
   for (int m = 0; m < v.nm; ++m)
     for (int l = 0; l < v.nl; ++l) {
       const int fi = l + v.nl * m;
-      Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
-                                 : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
+      Vec3 S = mo.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
+                                 : norm(b.geo.face(d, v.face(l, m))) * mo.normal[fi];
       real p = pressure(b.W.at(v.interior(l, m, 1)), gas);
-      if (!bf.disp.empty()) {
+      if (!mo.disp.empty()) {
         // Second-order transpiration: the pressure at the displaced wall, p(P0) + d·∇p, on
         // the displaced face, |S'| n' (T.11).
-        p += wall_taylor(b, v, l, m, bf.disp[fi], gas).p;
-        S = bf.displaced_area[fi] * bf.normal[fi];
+        p += wall_taylor(b, v, l, m, mo.disp[fi], gas).p;
+        S = mo.displaced_area[fi] * mo.normal[fi];
       }
       f(S, p, bf.centre[fi], bf.name);
     }
@@ -48,7 +50,7 @@ std::vector<int> wall_patches(const Level& lv) {
 
 template <class F>
 void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
-  for (int p : wall_patches(lv)) each_face(lv, lv.boundaries[p], gas, f);
+  for (int p : wall_patches(lv)) each_face(lv, p, gas, f);
 }
 
 struct Load {
@@ -64,7 +66,7 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
       int(walls.size()), Load{},
       [&](int w) {
         Load l;
-        each_face(lv, lv.boundaries[walls[w]], fp.gas, [&](Vec3 S, real p, Vec3 x, auto&) {
+        each_face(lv, walls[w], fp.gas, [&](Vec3 S, real p, Vec3 x, auto&) {
           const Vec3 dF = -(p - fp.inf.p) * S;
           l.force += dF;
           l.moment += cross(x - ref.moment_point, dF);
@@ -102,7 +104,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
       [&](int w) {
         std::vector<real> Q(phi.size(), 0.0);
         std::size_t f = first[w];
-        each_face(lv, lv.boundaries[walls[w]], fp.gas, [&](Vec3 S, real p, Vec3, auto&) {
+        each_face(lv, walls[w], fp.gas, [&](Vec3 S, real p, Vec3, auto&) {
           const Vec3 dF = -(p - fp.inf.p) * S;
           for (std::size_t i = 0; i < phi.size(); ++i) Q[i] += dot(dF, phi[i][f]);
           ++f;

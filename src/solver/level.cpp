@@ -82,16 +82,20 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
   lv.patches = patches;
   lv.topology = conns;
   lv.blocks.resize(geos.size());
+  lv.op.resize(geos.size());
+  lv.rk.resize(geos.size());
   for (std::size_t ib = 0; ib < geos.size(); ++ib) {
     FlowBlock& b = lv.blocks[ib];
     b.geo = std::move(geos[ib]);
     const long n = b.geo.lay.size;
-    for (Field* f : {&b.W, &b.W0, &b.Rc, &b.Rd, &b.R}) f->resize(n);
+    OperatorWork& o = lv.op[ib];
+    RkWork& rk = lv.rk[ib];
+    for (Field* f : {&b.W, &rk.W0, &o.Rc, &o.Rd, &o.R}) f->resize(n);
     b.p.assign(n, 0);
-    b.dt.assign(n, 0);
+    rk.dt.assign(n, 0);
     for (int d = 0; d < 3; ++d) {
-      b.lam[d].assign(n, 1);
-      b.scale[d].assign(n, 1);
+      o.lam[d].assign(n, 1);
+      o.scale[d].assign(n, 1);
     }
     lv.cells += long(b.geo.lay.n.i) * b.geo.lay.n.j * b.geo.lay.n.k;
   }
@@ -111,6 +115,7 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
     bf.name = p.name;
     lv.boundaries.push_back(std::move(bf));
   }
+  lv.motion.resize(lv.boundaries.size());
   for (const auto& c : conns) lv.halo.copies.push_back(make_copy(c, lv.blocks));
   set_uniform(lv, init, gas);
   return lv;

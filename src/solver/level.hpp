@@ -40,8 +40,13 @@ struct BoundaryFaces {
   BcType type = BcType::Wall;
   std::string name;
   std::vector<Vec3> centre;  // face centres (l + nl m), fine level only
-  // Wall motion (moving grid or transpiration), per face l + nl m; empty for a fixed wall: the
-  // inward unit normal of the actual wall and the wall's velocity along it.
+};
+
+// The motion of a boundary patch as the wall conditions and the loads see it, per face
+// l + nl m; every array is empty for a patch at rest. Only Multigrid sets it (from the moving
+// grid's face volume rates, or from the transpiration wall).
+struct BoundaryMotion {
+  // The inward unit normal of the actual wall and the wall's velocity along it.
   std::vector<Vec3> normal;
   std::vector<real> vbn;
   // The second-order transpiration wall (fine level only, solver/wall_taylor.hpp): the
@@ -51,38 +56,74 @@ struct BoundaryFaces {
   std::vector<real> displaced_area;
 };
 
+// A block of a level: its geometry and its flow state, the conservative variables W with their
+// ghost cells and the pressure p that fill_ghosts derives from them.
 struct FlowBlock {
   BlockGeometry geo;
-  Field W, W0, Rc, Rd, R;                  // state, stage start, residual parts (R: scratch)
-  std::vector<real> p, dt;                 // pressure, local time step
-  std::array<std::vector<real>, 3> lam;    // cell spectral radii per direction
-  std::array<std::vector<real>, 3> scale;  // directional dissipation scaling φ_d
-  Field P, Wstart;                         // coarse levels: FAS forcing, restricted state
-  Field Q;                                 // dual time: the old-time-level part of the BDF term
+  Field W;
+  std::vector<real> p;
   const Layout& lay() const { return geo.lay; }
   long interior_index(int i, int j, int k) const {
     return i + long(geo.lay.n.i) * (j + long(geo.lay.n.j) * k);
   }
 };
 
+// What an evaluation of the spatial operator leaves in a block (solver/operator.hpp): the
+// convective and dissipative residuals, and the spectral radii and their directional scaling,
+// which the time step and the residual smoothing read too. R is scratch: the operator sums the
+// blended dissipation of the RK stages in it during an evaluation, and between evaluations the
+// integrators use it (the RK smoother's full residual, the multigrid's corrections), so that the
+// largest level carries one scratch field, not one per user.
+struct OperatorWork {
+  Field Rc, Rd, R;
+  std::array<std::vector<real>, 3> lam;    // cell spectral radii per direction
+  std::array<std::vector<real>, 3> scale;  // directional dissipation scaling φ_d
+};
+
+// The RK smoother's workspace in a block (solver/rk.hpp): the state at the start of the stages
+// and the local time step.
+struct RkWork {
+  Field W0;
+  std::vector<real> dt;
+};
+
+// A coarse multigrid level's terms in a block: the FAS forcing P and the state restricted from
+// the finer level, from which the correction is measured.
+struct CoarseTerms {
+  Field P, Wstart;
+};
+
+// One grid level: per block its geometry and state (blocks), the boundary patches and the halo,
+// the boundaries' motion, the operator's output, and the workspaces of the integrators that run
+// on it. The integrators change the state and their own workspace only; the motion and, for a
+// moving grid, the geometry are set through Multigrid.
 struct Level {
   std::vector<FlowBlock> blocks;
   std::vector<BoundaryFaces> boundaries;
-  par::Halo halo;  // the ghost cells copied across block connections
+  par::Halo halo;                      // the ghost cells copied across block connections
   std::vector<BoundaryPatch> patches;  // topology at this level's resolution
   std::vector<Connection> topology;
   long cells = 0;
+  std::vector<BoundaryMotion> motion;  // per boundary
+  std::vector<OperatorWork> op;        // per block
+  std::vector<RkWork> rk;              // per block
+  std::vector<CoarseTerms> coarse;     // per block; empty on the finest level
   // Dual time stepping: the unsteady residual is R + Q + c V W with c = 3/(2Δt) (BDF2) or 1/Δt
-  // (BDF1) and Q holding the old time levels; c = 0 for steady problems.
+  // (BDF1) and Q (per block) holding the old time levels; c = 0 and no Q for steady problems.
   real time_coef = 0;
+  std::vector<Field> Q;
 };
 
-// The full residual of cell c: Rc − Rd, plus the multigrid forcing and the physical-time terms
-// when present.
-inline State full_residual(const FlowBlock& b, long c, real time_coef) {
-  State r = b.Rc.at(c) - b.Rd.at(c);
-  if (!b.P.c[0].empty()) r = r + b.P.at(c);
-  if (time_coef != 0) r = r + b.Q.at(c) + (time_coef * b.geo.vol[c]) * b.W.at(c);
+// The full residual of cell c of block ib: Rc − Rd, plus the multigrid forcing and the
+// physical-time terms when present.
+inline State full_residual(const Level& lv, int ib, long c) {
+  const OperatorWork& o = lv.op[ib];
+  State r = o.Rc.at(c) - o.Rd.at(c);
+  if (!lv.coarse.empty()) r = r + lv.coarse[ib].P.at(c);
+  if (lv.time_coef != 0) {
+    const FlowBlock& b = lv.blocks[ib];
+    r = r + lv.Q[ib].at(c) + (lv.time_coef * b.geo.vol[c]) * b.W.at(c);
+  }
   return r;
 }
 

@@ -148,9 +148,11 @@ Multigrid::Multigrid(const Grid& grid, const std::string& source, const FlowPara
       c.range_b = halve(c.range_b, coarsened(grid, c.block_b));
     }
     lv_.push_back(make_level(std::move(geos), patches, conns, fp.inf, fp.gas));
-    for (auto& b : lv_.back().blocks) {
-      b.P.resize(b.lay().size);
-      b.Wstart.resize(b.lay().size);
+    Level& c = lv_.back();
+    c.coarse.resize(c.blocks.size());
+    for (std::size_t ib = 0; ib < c.blocks.size(); ++ib) {
+      c.coarse[ib].P.resize(c.blocks[ib].lay().size);
+      c.coarse[ib].Wstart.resize(c.blocks[ib].lay().size);
     }
     FlowParams coarse = fp;
     coarse.diss.first_order = true;
@@ -161,18 +163,28 @@ Multigrid::Multigrid(const Grid& grid, const std::string& source, const FlowPara
 std::size_t Multigrid::memory_bytes() const {
   std::size_t n = 0;
   auto add = [&](const std::vector<real>& v) { n += v.capacity() * sizeof(real); };
-  for (const auto& lv : lv_)
-    for (const auto& b : lv.blocks) {
-      for (const Field* f : {&b.W, &b.W0, &b.Rc, &b.Rd, &b.R, &b.P, &b.Wstart})
-        for (const auto& a : f->c) add(a);
-      for (const auto& a : {&b.p, &b.dt, &b.geo.vol}) add(*a);
+  auto add_field = [&](const Field& f) {
+    for (const auto& a : f.c) add(a);
+  };
+  for (const auto& lv : lv_) {
+    for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      const FlowBlock& b = lv.blocks[ib];
+      const OperatorWork& o = lv.op[ib];
+      for (const Field* f : {&b.W, &lv.rk[ib].W0, &o.Rc, &o.Rd, &o.R}) add_field(*f);
+      for (const auto& a : {&b.p, &lv.rk[ib].dt, &b.geo.vol}) add(*a);
       for (int d = 0; d < 3; ++d) {
-        add(b.lam[d]);
-        add(b.scale[d]);
+        add(o.lam[d]);
+        add(o.scale[d]);
         for (const auto& a : b.geo.S[d]) add(a);
       }
       n += b.geo.centre.capacity() * sizeof(Vec3);
     }
+    for (const auto& t : lv.coarse) {
+      add_field(t.P);
+      add_field(t.Wstart);
+    }
+    for (const auto& q : lv.Q) add_field(q);
+  }
   return n;
 }
 
@@ -217,12 +229,12 @@ void restrict_residual(const Level& f, Level& c) {
       for (int dk = 0; dk < r[2]; ++dk)
         for (int dj = 0; dj < r[1]; ++dj)
           for (int di = 0; di < r[0]; ++di)
-            s = s +
-                full_residual(fb, F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk), f.time_coef);
+            s = s + full_residual(f, int(ib), F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk));
       // P = Σ R*_fine − R*_coarse(W_start): the coarse problem is driven by the fine residual.
       // P itself is excluded from the coarse term, so it is cleared first.
-      for (int q = 0; q < NVAR; ++q) cb.P.c[q][ci] = 0;
-      cb.P.set(ci, s - full_residual(cb, ci, c.time_coef));
+      Field& P = c.coarse[ib].P;
+      for (int q = 0; q < NVAR; ++q) P.c[q][ci] = 0;
+      P.set(ci, s - full_residual(c, int(ib), ci));
     });
   }
 }
@@ -242,27 +254,31 @@ void Multigrid::prolongate(int l, bool correction) {
   // Coarse corrections (or the coarse solution) in R (scratch), ghosts filled across connections
   // and by zero gradient at boundaries, so the interpolation stencil is complete next to block
   // faces.
-  for (auto& cb : c.blocks) {
+  for (std::size_t ib = 0; ib < c.blocks.size(); ++ib) {
+    const FlowBlock& cb = c.blocks[ib];
+    const Field& start = c.coarse[ib].Wstart;
+    Field& R = c.op[ib].R;
     const Layout& L = cb.lay();
-    for (int q = 0; q < NVAR; ++q) std::fill(cb.R.c[q].begin(), cb.R.c[q].end(), 0.0);
+    for (int q = 0; q < NVAR; ++q) std::fill(R.c[q].begin(), R.c[q].end(), 0.0);
     par::for_each(L.interior(), [&](int i, int j, int k) {
       const long ci = L.idx(i, j, k);
       for (int q = 0; q < NVAR; ++q)
-        cb.R.c[q][ci] = correction ? cb.W.c[q][ci] - cb.Wstart.c[q][ci] : cb.W.c[q][ci];
+        R.c[q][ci] = correction ? cb.W.c[q][ci] - start.c[q][ci] : cb.W.c[q][ci];
     });
   }
   for (const auto& bf : c.boundaries) {
-    FlowBlock& b = c.blocks[bf.view.block];
     const FaceView& v = bf.view;
-    if (!b.geo.active[side_dir(v.side)]) continue;
+    if (!c.blocks[v.block].geo.active[side_dir(v.side)]) continue;
+    Field& R = c.op[v.block].R;
     for (int m = 0; m < v.nm; ++m)
       for (int l2 = 0; l2 < v.nl; ++l2)
-        for (int q = 0; q < NVAR; ++q) b.R.c[q][v.ghost(l2, m, 1)] = b.R.c[q][v.interior(l2, m, 1)];
+        for (int q = 0; q < NVAR; ++q) R.c[q][v.ghost(l2, m, 1)] = R.c[q][v.interior(l2, m, 1)];
   }
-  par::exchange(c.halo, NVAR, [&](int b, int q) { return c.blocks[b].R.c[q].data(); });
+  par::exchange(c.halo, NVAR, [&](int b, int q) { return c.op[b].R.c[q].data(); });
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
     FlowBlock& fb = f.blocks[ib];
     const FlowBlock& cb = c.blocks[ib];
+    const Field& cR = c.op[ib].R;
     const Layout& F = fb.lay();
     const Layout& L = cb.lay();
     Index3 r;
@@ -297,7 +313,7 @@ void Multigrid::prolongate(int l, bool correction) {
             }
             if (skip) continue;
             if (outside > 1) q = P;
-            corr = corr + w * cb.R.at(L.idx(q));
+            corr = corr + w * cR.at(L.idx(q));
           }
       if (correction)
         fb.W.add(F.idx(fi), corr);
@@ -312,7 +328,7 @@ real Multigrid::cycle_at(int l) {
   if (l + 1 == levels()) return rms;
   Level& c = lv_[l + 1];
   restrict_solution(l);
-  for (auto& b : c.blocks) b.Wstart = b.W;
+  for (std::size_t ib = 0; ib < c.blocks.size(); ++ib) c.coarse[ib].Wstart = c.blocks[ib].W;
   evaluate(lv_[l], fp_[l]);
   evaluate(c, fp_[l + 1]);
   restrict_residual(lv_[l], c);
@@ -330,8 +346,8 @@ real Multigrid::full_multigrid_start(int cycles) {
   for (int l = levels() - 1; l > 0; --l) {
     // Level l as the finest: no forcing from a finer level. Its dissipation stays the coarse
     // levels' first-order one: the JST switch on a grid of a few cells across diverges.
-    for (auto& b : lv_[l].blocks)
-      for (auto& a : b.P.c) std::fill(a.begin(), a.end(), 0.0);
+    for (auto& t : lv_[l].coarse)
+      for (auto& a : t.P.c) std::fill(a.begin(), a.end(), 0.0);
     for (int n = 0; n < cycles; ++n) cycle_at(l);
     prolongate_solution(l - 1);
   }
@@ -352,17 +368,19 @@ real Multigrid::full_multigrid_work(int cycles) const {
   return work;
 }
 
-void Multigrid::set_time_terms(real coef) {
+void Multigrid::set_time_terms(real coef, std::vector<Field>& Q) {
   for (auto& lv : lv_) lv.time_coef = coef;
+  std::swap(lv_[0].Q, Q);
   for (int l = 0; l + 1 < levels(); ++l) {
     Level& f = lv_[l];
     Level& c = lv_[l + 1];
+    c.Q.resize(c.blocks.size());
     for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
-      const FlowBlock& fb = f.blocks[ib];
-      FlowBlock& cb = c.blocks[ib];
-      const Layout& F = fb.lay();
-      const Layout& L = cb.lay();
-      if (cb.Q.c[0].empty()) cb.Q.resize(L.size);
+      const Field& fQ = f.Q[ib];
+      Field& cQ = c.Q[ib];
+      const Layout& F = f.blocks[ib].lay();
+      const Layout& L = c.blocks[ib].lay();
+      if (cQ.c[0].empty()) cQ.resize(L.size);
       Index3 r;
       for (int d = 0; d < 3; ++d) r[d] = F.n[d] / L.n[d];
       par::for_each(L.interior(), [&](int i, int j, int k) {
@@ -370,8 +388,8 @@ void Multigrid::set_time_terms(real coef) {
         for (int dk = 0; dk < r[2]; ++dk)
           for (int dj = 0; dj < r[1]; ++dj)
             for (int di = 0; di < r[0]; ++di)
-              s = s + fb.Q.at(F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk));
-        cb.Q.set(L.idx(i, j, k), s);
+              s = s + fQ.at(F.idx(i * r[0] + di, j * r[1] + dj, k * r[2] + dk));
+        cQ.set(L.idx(i, j, k), s);
       });
     }
   }
@@ -382,20 +400,22 @@ namespace {
 // Boundary velocities of a moving grid from the face volume rates: q_b·n = sign ω/|S| along the
 // inward normal of each patch face.
 void boundary_motion_from_grid(Level& lv) {
-  for (auto& bf : lv.boundaries) {
+  for (std::size_t ip = 0; ip < lv.boundaries.size(); ++ip) {
+    const BoundaryFaces& bf = lv.boundaries[ip];
+    BoundaryMotion& mo = lv.motion[ip];
     const FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
     const int d = side_dir(v.side);
     if (!b.geo.active[d] || b.geo.omega[d].empty()) continue;
-    bf.normal.resize(v.count());
-    bf.vbn.resize(v.count());
+    mo.normal.resize(v.count());
+    mo.vbn.resize(v.count());
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
         const long f = v.face(l, m);
         const Vec3 S = b.geo.face(d, f);
         const real a = norm(S);
-        bf.normal[l + v.nl * m] = (v.sign / a) * S;
-        bf.vbn[l + v.nl * m] = v.sign * b.geo.omega[d][f] / a;
+        mo.normal[l + v.nl * m] = (v.sign / a) * S;
+        mo.vbn[l + v.nl * m] = v.sign * b.geo.omega[d][f] / a;
       }
   }
 }
@@ -423,17 +443,18 @@ void Multigrid::set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_
   for (int l = 0; l < levels(); ++l) {
     Level& lv = lv_[l];
     for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
-      BoundaryFaces& bf = lv.boundaries[p];
+      const BoundaryFaces& bf = lv.boundaries[p];
+      BoundaryMotion& mo = lv.motion[p];
       if (bf.type != BcType::Wall) continue;
       if (area[p].empty()) {
-        bf.normal.clear();
-        bf.vbn.clear();
+        mo.normal.clear();
+        mo.vbn.clear();
         continue;
       }
       const FaceView& v = bf.view;
-      bf.normal.resize(v.count());
-      bf.vbn = vel[p];
-      for (int f = 0; f < v.count(); ++f) bf.normal[f] = (v.sign / norm(area[p][f])) * area[p][f];
+      mo.normal.resize(v.count());
+      mo.vbn = vel[p];
+      for (int f = 0; f < v.count(); ++f) mo.normal[f] = (v.sign / norm(area[p][f])) * area[p][f];
     }
     if (l + 1 == levels()) break;
     // Coarse faces: S' summed over the covered fine faces in the order agglomerate() sums S;
@@ -464,6 +485,14 @@ void Multigrid::set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_
       area[p] = std::move(ca);
       vel[p] = std::move(cvb);
     }
+  }
+}
+
+void Multigrid::set_solution(const std::vector<Field>& W) {
+  SG_ASSERT(W.size() == lv_[0].blocks.size());
+  for (std::size_t ib = 0; ib < W.size(); ++ib) {
+    SG_ASSERT(W[ib].c[0].size() == lv_[0].blocks[ib].W.c[0].size());
+    lv_[0].blocks[ib].W = W[ib];
   }
 }
 

@@ -57,10 +57,15 @@ class Multigrid {
     for (auto& fp : fp_) fp.vortex.circulation = gamma;
   }
 
+  // The fine-level solution (ghosts included), e.g. the start of a physical step or a restored
+  // state; one field per block of the fine layout.
+  void set_solution(const std::vector<Field>& W);
+
   // Time-dependent problems (dual time stepping):
-  // the BDF coefficient c and the old-time source Q of the fine level, copied/summed to every
-  // coarse level (Q ~ V W sums over the children).
-  void set_time_terms(real coef);
+  // the BDF coefficient c and the old-time source Q of the fine level (one field per block,
+  // swapped in: Q comes back with the previous source's storage), summed to every coarse level
+  // (Q ~ V W sums over the children).
+  void set_time_terms(real coef, std::vector<Field>& Q);
   // A moved fine grid: new geometry and face volume rates ω, agglomerated to every level, and the
   // wall/boundary velocities (q_b·n = ω/|S|) of every patch.
   void set_fine_geometry(std::vector<BlockGeometry> geos, const Grid& moved);

@@ -54,7 +54,9 @@ void each_face_cell(const FaceView& v, F&& f) {
 }  // namespace
 
 void fill_ghosts(Level& lv, const FlowParams& fp) {
-  for (const auto& bf : lv.boundaries) {
+  for (std::size_t ip = 0; ip < lv.boundaries.size(); ++ip) {
+    const BoundaryFaces& bf = lv.boundaries[ip];
+    const BoundaryMotion& mo = lv.motion[ip];
     FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
     const int d = side_dir(v.side);
@@ -64,7 +66,7 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
       const Vec3 S = b.geo.face(d, v.face(l, m));
       return (v.sign / norm(S)) * S;
     };
-    const bool moving = !bf.vbn.empty(), taylor = !bf.disp.empty();
+    const bool moving = !mo.vbn.empty(), taylor = !mo.disp.empty();
     switch (bf.type) {
       case BcType::Wall:
       case BcType::Symmetry:
@@ -72,11 +74,11 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
           // (q − q_b)·n = 0: on a moving grid n is the face's own normal; with transpiration
           // it is the normal of the displaced wall, imposed on the mean face (DESIGN.md §2).
           const int f = l + v.nl * m;
-          const Vec3 n = moving ? bf.normal[f] : inward_normal(l, m);
-          real vb = moving ? bf.vbn[f] : 0.0;
+          const Vec3 n = moving ? mo.normal[f] : inward_normal(l, m);
+          real vb = moving ? mo.vbn[f] : 0.0;
           // Second-order transpiration: the condition holds at the displaced wall (T.10).
           if (taylor)
-            vb = bc::displaced_wall_vbn(vb, n, wall_taylor(b, v, l, m, bf.disp[f], fp.gas).q);
+            vb = bc::displaced_wall_vbn(vb, n, wall_taylor(b, v, l, m, mo.disp[f], fp.gas).q);
           for (int g = 1; g <= NG; ++g)
             b.W.set(v.ghost(l, m, g), bc::mirror_ghost(b.W.at(v.interior(l, m, g)), n, vb));
         });
@@ -87,7 +89,7 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
           const Index3 ci = b.lay().cell(c);
           const Primitive inf =
               farfield_state(fp, b.geo.centre[b.interior_index(ci.i, ci.j, ci.k)]);
-          const real vb = moving ? -bf.vbn[l + v.nl * m] : 0.0;  // outward speed of the boundary
+          const real vb = moving ? -mo.vbn[l + v.nl * m] : 0.0;  // outward speed of the boundary
           const State g = bc::farfield_ghost(b.W.at(c), -inward_normal(l, m), inf, fp.gas, vb);
           for (int k = 1; k <= NG; ++k) b.W.set(v.ghost(l, m, k), g);
         });
@@ -161,7 +163,9 @@ SG_INLINE inline void radius_line(const std::array<const real*, 3>& S, const rea
 void spectral_radii(Level& lv, const FlowParams& fp) {
   const real gamma = fp.gas.gamma, sigma = fp.diss.sigma;
   const bool two_thirds = sigma == 2.0 / 3;
-  for (auto& b : lv.blocks) {
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    const FlowBlock& b = lv.blocks[ib];
+    OperatorWork& o = lv.op[ib];
     const Layout& L = b.lay();
     const int ni = L.n.i, nj = L.n.j;
     const real *r = b.W.c[0].data(), *mx = b.W.c[1].data(), *my = b.W.c[2].data(),
@@ -183,7 +187,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
         sum[i] = 0;
       }
       for (int d = 0; d < 3; ++d) {
-        real* lam = b.lam[d].data();
+        real* lam = o.lam[d].data();
         if (!b.geo.active[d]) {
           for (int i = 0; i < ni; ++i) lam[c0 + i] = 0;
           continue;
@@ -206,7 +210,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
       // that the dissipation of a stretched cell follows the larger spectral radius: one power
       // per direction instead of one per pair.
       for (int d = 0; d < 3; ++d) {
-        real* __restrict phi = b.scale[d].data() + c0;
+        real* __restrict phi = o.scale[d].data() + c0;
         const real* p = pw[d];
         if (b.geo.active[d]) {
           SG_SIMD
@@ -220,19 +224,19 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
   // Ghosts: zero gradient at boundaries, the neighbour's value (direction mapped) across
   // connections.
   for (const auto& bf : lv.boundaries) {
-    FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
-    if (!b.geo.active[side_dir(v.side)]) continue;
+    if (!lv.blocks[v.block].geo.active[side_dir(v.side)]) continue;
+    OperatorWork& o = lv.op[v.block];
     each_face_cell(v, [&](int l, int m) {
       for (int d = 0; d < 3; ++d)
         for (int g = 1; g <= NG; ++g) {
-          b.lam[d][v.ghost(l, m, g)] = b.lam[d][v.interior(l, m, 1)];
-          b.scale[d][v.ghost(l, m, g)] = b.scale[d][v.interior(l, m, 1)];
+          o.lam[d][v.ghost(l, m, g)] = o.lam[d][v.interior(l, m, 1)];
+          o.scale[d][v.ghost(l, m, g)] = o.scale[d][v.interior(l, m, 1)];
         }
     });
   }
-  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.blocks[b].lam[d].data(); });
-  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.blocks[b].scale[d].data(); });
+  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.op[b].lam[d].data(); });
+  par::exchange_directional(lv.halo, [&](int b, int d) { return lv.op[b].scale[d].data(); });
 }
 
 namespace {
@@ -413,14 +417,14 @@ struct LineBuffers {
 };
 
 // The inputs of the sweep in direction d.
-SweepIn sweep_inputs(const FlowBlock& b, int d, bool moving) {
+SweepIn sweep_inputs(const FlowBlock& b, const OperatorWork& o, int d, bool moving) {
   SweepIn a;
   for (int q = 0; q < NVAR; ++q) a.w[q] = b.W.c[q].data();
   a.p = b.p.data();
   for (int x = 0; x < 3; ++x) a.S[x] = b.geo.S[d][x].data();
   a.omega = moving ? b.geo.omega[d].data() : nullptr;
-  a.lam = b.lam[d].data();
-  a.phi = b.scale[d].data();
+  a.lam = o.lam[d].data();
+  a.phi = o.scale[d].data();
   return a;
 }
 
@@ -443,12 +447,13 @@ struct Targets {
 // unit boundary (an i face between chunks, the k faces under a run's first plane) is computed by
 // both units, to the same bits: results do not depend on the number of threads.
 template <bool I, bool J, bool Kd, Diss K, bool Moving>
-void march(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 3>& t) {
+void march(const FlowBlock& b, const OperatorWork& o, const FlowParams& fp,
+           const std::array<const Targets*, 3>& t) {
   const Layout& L = b.lay();
   const long sj = L.stride(1), sk = L.stride(2);
-  const SweepIn ai = I ? sweep_inputs(b, 0, Moving) : SweepIn{};
-  const SweepIn aj = J ? sweep_inputs(b, 1, Moving) : SweepIn{};
-  const SweepIn ak = Kd ? sweep_inputs(b, 2, Moving) : SweepIn{};
+  const SweepIn ai = I ? sweep_inputs(b, o, 0, Moving) : SweepIn{};
+  const SweepIn aj = J ? sweep_inputs(b, o, 1, Moving) : SweepIn{};
+  const SweepIn ak = Kd ? sweep_inputs(b, o, 2, Moving) : SweepIn{};
   const int ni = L.n.i, nj = L.n.j, nk = L.n.k;
   const long points = L.interior().count();
   const int chunks = nk >= 8 ? 1 : std::min((8 + nk - 1) / nk, (ni + 15) / 16);
@@ -508,8 +513,9 @@ void march(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 
 
 // t[d]: the targets of direction d, nullptr when it is inactive.
 template <Diss K, bool Moving>
-void sweeps(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*, 3>& t) {
-  const auto run = [&]<bool I, bool J, bool Kd>() { march<I, J, Kd, K, Moving>(b, fp, t); };
+void sweeps(const FlowBlock& b, const OperatorWork& o, const FlowParams& fp,
+            const std::array<const Targets*, 3>& t) {
+  const auto run = [&]<bool I, bool J, bool Kd>() { march<I, J, Kd, K, Moving>(b, o, fp, t); };
   switch ((t[0] ? 1 : 0) | (t[1] ? 2 : 0) | (t[2] ? 4 : 0)) {
     case 1:
       return run.template operator()<true, false, false>();
@@ -530,7 +536,7 @@ void sweeps(FlowBlock& b, const FlowParams& fp, const std::array<const Targets*,
   }
 }
 
-void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
+void sweeps(const FlowBlock& b, const OperatorWork& o, const FlowParams& fp, bool dissipation,
             const std::array<const Targets*, 3>& t) {
   // A moving grid has face volume rates on every active direction (the march reads them for all
   // directions or for none).
@@ -540,7 +546,7 @@ void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
   if (moving && fixed)
     throw std::logic_error("residual: face volume rates on some active directions only");
   const auto run = [&]<Diss K>() {
-    moving ? sweeps<K, true>(b, fp, t) : sweeps<K, false>(b, fp, t);
+    moving ? sweeps<K, true>(b, o, fp, t) : sweeps<K, false>(b, o, fp, t);
   };
   if (!dissipation)
     run.template operator()<Diss::None>();
@@ -555,7 +561,9 @@ void sweeps(FlowBlock& b, const FlowParams& fp, bool dissipation,
 }  // namespace
 
 void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
-  for (auto& b : lv.blocks) {
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    const FlowBlock& b = lv.blocks[ib];
+    OperatorWork& o = lv.op[ib];
     // Rc takes the convective differences. The dissipative ones go straight into Rd when β = 1;
     // otherwise they are summed in R (scratch) and the last direction blends
     // Rd ← β D + (1 − β) Rd. The first active direction writes, the others add.
@@ -568,17 +576,17 @@ void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
     for (int d = 0; d <= last; ++d) {
       if (!b.geo.active[d]) continue;
       for (int q = 0; q < NVAR; ++q) {
-        t[d].c.acc[q] = b.Rc.c[q].data();
+        t[d].c.acc[q] = o.Rc.c[q].data();
         t[d].c.blend[q] = nullptr;
-        t[d].d.acc[q] = beta == 1 ? b.Rd.c[q].data() : b.R.c[q].data();
-        t[d].d.blend[q] = d == last && beta != 1 ? b.Rd.c[q].data() : nullptr;
+        t[d].d.acc[q] = beta == 1 ? o.Rd.c[q].data() : o.R.c[q].data();
+        t[d].d.blend[q] = d == last && beta != 1 ? o.Rd.c[q].data() : nullptr;
       }
       t[d].c.first = t[d].d.first = first;
       t[d].d.beta = beta;
       active[d] = &t[d];
       first = false;
     }
-    sweeps(b, fp, dissipation, active);
+    sweeps(b, o, fp, dissipation, active);
   }
 }
 

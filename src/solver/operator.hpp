@@ -30,11 +30,14 @@ Primitive farfield_state(const FlowParams& fp, Vec3 x);
 // Free stream at Mach M, angle of attack α (x–y plane) and sideslip β: ρ = 1, c = 1.
 Primitive freestream(real mach, real alpha_deg, real beta_deg, const Gas& gas);
 
-// One evaluation of the spatial operator on the state W of a level: its ghost cells (boundary
-// conditions, the wall motion the boundaries carry, the halo exchange) and pressure, the spectral
-// radii λ_d and scaling φ_d unless `radii` is false (the RK stages after the first keep them),
-// then the convective residual into Rc and, with `dissipation`, Rd ← β D(W) + (1 − β) Rd. This
-// is the order every integrator needs; the three parts below are public for the bench.
+// One evaluation of the spatial operator. It reads the level's geometry (blocks[].geo, the
+// boundary faces, the halo), its state (blocks[].W, interior cells) and the boundaries' motion
+// (motion: per-face normals, velocities, displacements), and writes only the state's ghost cells
+// and pressure and the operator's output (op): the ghosts by the boundary conditions and the halo
+// exchange, the spectral radii λ_d and scaling φ_d unless `radii` is false (the RK stages after
+// the first keep them), then the convective residual into Rc and, with `dissipation`,
+// Rd ← β D(W) + (1 − β) Rd. This is the order every integrator needs; the three parts below are
+// public for the bench.
 struct Evaluation {
   bool radii = true;
   bool dissipation = true;

@@ -9,11 +9,14 @@
 namespace sg {
 
 void local_time_step(Level& lv, const RkParams& rk) {
-  for (auto& b : lv.blocks) {
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    const FlowBlock& b = lv.blocks[ib];
+    const auto& lam = lv.op[ib].lam;
+    real* dt = lv.rk[ib].dt.data();
     const Layout& L = b.lay();
     par::for_each(L.interior(), [&](int i, int j, int k) {
       const long c = L.idx(i, j, k);
-      b.dt[c] = rk.cfl * b.geo.vol[c] / (b.lam[0][c] + b.lam[1][c] + b.lam[2][c]);
+      dt[c] = rk.cfl * b.geo.vol[c] / (lam[0][c] + lam[1][c] + lam[2][c]);
     });
   }
 }
@@ -21,8 +24,9 @@ void local_time_step(Level& lv, const RkParams& rk) {
 namespace {
 
 // ε_d of one cell: max(0, ¼[(CFL/CFL* · λ_d/(λ_d + ψ Σ_{e≠d} λ_e))² − 1]).
-inline real smoothing_coefficient(const FlowBlock& b, int d, long c, const RkParams& rk) {
-  const real ld = b.lam[d][c], lo = b.lam[(d + 1) % 3][c] + b.lam[(d + 2) % 3][c];
+inline real smoothing_coefficient(const std::array<std::vector<real>, 3>& lam, int d, long c,
+                                  const RkParams& rk) {
+  const real ld = lam[d][c], lo = lam[(d + 1) % 3][c] + lam[(d + 2) % 3][c];
   const real r = (rk.cfl / rk.cfl_star) * ld / (ld + rk.psi * lo);
   return std::max(real(0), 0.25 * (r * r - 1));
 }
@@ -32,8 +36,8 @@ inline real smoothing_coefficient(const FlowBlock& b, int d, long c, const RkPar
 // gradient) at the ends. Lines are solved in batches of neighbouring lines (along i for d = j, k;
 // along j for d = i), so the inner loops run over independent recurrences instead of one serial
 // chain, and over contiguous memory where the layout allows.
-void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
-  const Layout& L = b.lay();
+void smooth_direction(const Layout& L, const std::array<std::vector<real>, 3>& lam, Field& res,
+                      int d, const RkParams& rk) {
   const int n = L.n[d];
   const long s = L.stride(d);
   const int bd = d == 0 ? 1 : 0;       // batch direction
@@ -54,7 +58,7 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
     // Forward elimination of the matrix shared by the five components.
     for (int i = 0; i < n; ++i)
       for (int w = 0; w < width; ++w)
-        eps[i * width + w] = smoothing_coefficient(b, d, start + i * s + w * ws, rk);
+        eps[i * width + w] = smoothing_coefficient(lam, d, start + i * s + w * ws, rk);
     for (int w = 0; w < width; ++w) {
       const real e0 = eps[w];
       const real denom = 1 + (n > 1 ? e0 : 0);
@@ -70,7 +74,7 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
         cp[a] = i < n - 1 ? -e / denom : 0;
       }
     for (int q = 0; q < NVAR; ++q) {
-      real* R = b.R.c[q].data() + start;
+      real* R = res.c[q].data() + start;
       for (int w = 0; w < width; ++w) R[w * ws] *= inv[w];
       for (int i = 1; i < n; ++i) {
         real* r = R + i * s;
@@ -93,9 +97,12 @@ void smooth_direction(FlowBlock& b, int d, const RkParams& rk) {
 
 void smooth_residual(Level& lv, const RkParams& rk) {
   if (!rk.smoothing) return;
-  for (auto& b : lv.blocks)
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    const FlowBlock& b = lv.blocks[ib];
     for (int d = 0; d < 3; ++d)
-      if (b.geo.active[d] && b.lay().n[d] > 1) smooth_direction(b, d, rk);
+      if (b.geo.active[d] && b.lay().n[d] > 1)
+        smooth_direction(b.lay(), lv.op[ib].lam, lv.op[ib].R, d, rk);
+  }
 }
 
 real density_residual_rms(const Level& lv) {
@@ -109,7 +116,7 @@ real density_residual_rms(const Level& lv) {
       real s = 0;
       for (int i = 0; i < L.n.i; ++i) {
         const long c = L.idx(i, j, k);
-        const real r = full_residual(b, c, lv.time_coef)[0] / b.geo.vol[c];
+        const real r = full_residual(lv, ib, c)[0] / b.geo.vol[c];
         s += r * r;
       }
       return s;
@@ -120,7 +127,7 @@ real density_residual_rms(const Level& lv) {
 
 real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
   const real tc = lv.time_coef;
-  for (auto& b : lv.blocks) b.W0 = b.W;
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) lv.rk[ib].W0 = lv.blocks[ib].W;
   real rms = 0;
   for (int q = 0; q < 5; ++q) {
     // λ and φ from the state at the start of the cycle, the dissipation at stages 1, 3 and 5.
@@ -129,26 +136,30 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
       local_time_step(lv, rk);
       rms = density_residual_rms(lv);
     }
-    for (auto& b : lv.blocks) {
-      const Layout& L = b.lay();
+    for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      const Layout& L = lv.blocks[ib].lay();
+      Field& R = lv.op[ib].R;
       par::for_each(L.interior(), [&](int i, int j, int k) {
         const long c = L.idx(i, j, k);
-        b.R.set(c, full_residual(b, c, tc));
+        R.set(c, full_residual(lv, int(ib), c));
       });
     }
     smooth_residual(lv, rk);
-    for (auto& b : lv.blocks) {
+    for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      FlowBlock& b = lv.blocks[ib];
+      const RkWork& w = lv.rk[ib];
+      const Field& R = lv.op[ib].R;
       const Layout& L = b.lay();
       const real a = rk_alpha[q];
       par::for_each(L.interior(), [&](int i, int j, int k) {
         const long c = L.idx(i, j, k);
-        const real f = a * b.dt[c] / b.geo.vol[c];
+        const real f = a * w.dt[c] / b.geo.vol[c];
         if (tc == 0) {
-          for (int v = 0; v < NVAR; ++v) b.W.c[v][c] = b.W0.c[v][c] - f * b.R.c[v][c];
+          for (int v = 0; v < NVAR; ++v) b.W.c[v][c] = w.W0.c[v][c] - f * R.c[v][c];
         } else {
-          const real at = a * b.dt[c] * tc, inv = 1 / (1 + at);
+          const real at = a * w.dt[c] * tc, inv = 1 / (1 + at);
           for (int v = 0; v < NVAR; ++v)
-            b.W.c[v][c] = (b.W0.c[v][c] + at * b.W.c[v][c] - f * b.R.c[v][c]) * inv;
+            b.W.c[v][c] = (w.W0.c[v][c] + at * b.W.c[v][c] - f * R.c[v][c]) * inv;
         }
       });
     }

@@ -76,13 +76,14 @@ void set_wall_displacement(Level& lv, const std::vector<std::vector<Vec3>>& disp
                            const std::vector<std::vector<Vec3>>& displaced_area) {
   SG_ASSERT(disp.size() == lv.boundaries.size() && displaced_area.size() == disp.size());
   for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
-    BoundaryFaces& bf = lv.boundaries[p];
+    const BoundaryFaces& bf = lv.boundaries[p];
+    BoundaryMotion& mo = lv.motion[p];
     const auto n = std::size_t(bf.view.count());
     SG_ASSERT(disp[p].empty() || (bf.type == BcType::Wall && disp[p].size() == n &&
-                                  displaced_area[p].size() == n && bf.normal.size() == n));
-    bf.disp = disp[p];
-    bf.displaced_area.clear();
-    for (const Vec3& S : displaced_area[p]) bf.displaced_area.push_back(norm(S));
+                                  displaced_area[p].size() == n && mo.normal.size() == n));
+    mo.disp = disp[p];
+    mo.displaced_area.clear();
+    for (const Vec3& S : displaced_area[p]) mo.displaced_area.push_back(norm(S));
   }
 }
 

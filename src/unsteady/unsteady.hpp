@@ -10,20 +10,9 @@
 #include "motion/surface_motion.hpp"
 #include "solver/multigrid.hpp"
 #include "solver/steady.hpp"
+#include "unsteady/wall_model.hpp"
 
 namespace sg {
-
-// The grid moves with the wall; the paper's first-order transpiration wall (T.7); the same with
-// the first-order Taylor term (d·∇) that carries the condition and the loads to the displaced wall
-// (T.10, T.11).
-enum class WallMethod { MovingGrid, Transpiration, Transpiration2 };
-
-// The name of the method in case files and outputs (wall.method).
-inline const char* wall_method_name(WallMethod m) {
-  return m == WallMethod::MovingGrid
-             ? "moving-grid"
-             : (m == WallMethod::Transpiration ? "transpiration" : "transpiration2");
-}
 
 struct UnsteadyParams {
   WallMethod method = WallMethod::MovingGrid;
@@ -107,9 +96,6 @@ struct UnsteadyState {
   std::vector<real> structure;                 // CoupledStructure::save(), empty without one
 };
 
-// The grid at time t for the moving-grid method (default: moved_grid of the prescribed motion).
-using GridAtTime = std::function<Grid(real t)>;
-
 using StepMonitor = std::function<void(const StepRecord&, const UnsteadyParams&)>;
 // Called after each physical step with the fine level (snapshots).
 using StepHook = std::function<void(const StepRecord&, const Level&)>;
@@ -130,7 +116,7 @@ class UnsteadySolver {
   real dt() const { return dt_; }
   const UnsteadyParams& params() const { return up_; }  // as the run uses them (dt, max_steps)
   // The grid at the last completed step (the moved grid, or the fixed one with transpiration).
-  const Grid& current_grid() const { return current_; }
+  const Grid& current_grid() const { return wall_->grid(); }
   // Advances one physical step; returns its record (run() keeps the records, step() does not).
   StepRecord step();
   int steps_done() const { return n_; }
@@ -150,24 +136,21 @@ class UnsteadySolver {
  private:
   void start();
   SurfaceMotion wall_at(real t) const;
-  void move_wall(real t, bool bdf2);
   void set_time_source(bool bdf2);
   void shift_history();
   void extrapolate_start();
 
   Multigrid& mg_;
-  Grid base_, current_, grid_n_;  // the grid being solved on (t_{n+1}) and the one at t_n
+  std::unique_ptr<WallModel> wall_;  // how the wall's motion reaches the flow (wall.method)
   FlowParams fp_;
   ReferenceValues ref_;
   PrescribedMotion motion_;
   UnsteadyParams up_;
   real dt_ = 0;
-  int n_ = 0;                                             // completed steps
-  std::vector<Field> Wn_, Wnm1_;                          // fine-level states at t_n, t_{n−1}
-  std::vector<std::vector<real>> Vn_, Vnm1_;              // fine-level volumes at t_n, t_{n−1}
-  std::vector<std::array<std::vector<real>, 3>> dV_;      // face swept volumes t_{n−1} → t_n
-  std::vector<std::array<std::vector<real>, 3>> dVnext_;  // and t_n → t_{n+1}
-  GridAtTime grid_at_;
+  int n_ = 0;                                 // completed steps
+  std::vector<Field> Wn_, Wnm1_;              // fine-level states at t_n, t_{n−1}
+  std::vector<std::vector<real>> Vn_, Vnm1_;  // fine-level volumes at t_n, t_{n−1}
+  std::vector<Field> Q_;  // the old-time source being formed (storage swapped with Multigrid's)
   CoupledStructure* structure_ = nullptr;
   // Run state kept across run() calls (checkpoints): records, periods, harmonics and the Fourier
   // sums of the period under way.

@@ -91,7 +91,7 @@ TEST(Multigrid, ProlongationExactForLinearFields) {
       for (int j = 0; j < C.n.j; ++j)
         for (int i = 0; i < C.n.i; ++i)
           for (int q = 0; q < NVAR; ++q) {
-            c.Wstart.c[q][C.idx(i, j, k)] = 0;
+            mg.level(1).coarse[b].Wstart.c[q][C.idx(i, j, k)] = 0;
             c.W.c[q][C.idx(i, j, k)] = linear(c.geo.centre[c.interior_index(i, j, k)], q);
           }
     FlowBlock& f = mg.level(0).blocks[b];

@@ -21,12 +21,6 @@ FlowParams params(DissipationParams::Kind kind, real alpha = 3.0) {
   return fp;
 }
 
-void evaluate(Level& lv, const FlowParams& fp) {
-  fill_ghosts(lv, fp);
-  spectral_radii(lv, fp);
-  residual(lv, fp, true, 1.0);
-}
-
 // Two curved, randomly perturbed blocks: block 0 covers s in [0, ½], block 1 s in [½, 1],
 // joined by a connection on the shared face (both sides), far field elsewhere.
 Grid two_block_grid() {
@@ -43,14 +37,16 @@ TEST(Operator, FreeStreamPreservedOnPerturbedMultiBlockGrid) {
     for (const auto& b : lv.blocks) EXPECT_LT(max_closure_error(b.geo), 1e-13);
     evaluate(lv, fp);
     real worst = 0;
-    for (const auto& b : lv.blocks) {
+    for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      const FlowBlock& b = lv.blocks[ib];
+      const OperatorWork& o = lv.op[ib];
       const Layout& L = b.lay();
       for (int k = 0; k < L.n.k; ++k)
         for (int j = 0; j < L.n.j; ++j)
           for (int i = 0; i < L.n.i; ++i) {
             const long c = L.idx(i, j, k);
             for (int q = 0; q < NVAR; ++q)
-              worst = std::max(worst, std::abs(b.Rc.c[q][c] - b.Rd.c[q][c]) / b.geo.vol[c]);
+              worst = std::max(worst, std::abs(o.Rc.c[q][c] - o.Rd.c[q][c]) / b.geo.vol[c]);
           }
     }
     EXPECT_LE(worst, 1e-12);
@@ -163,7 +159,7 @@ RotatedResidual rotated_residual(const Grid& base, const IndexRotation& q, const
     for (int j = 0; j < b0.cells.j; ++j)
       for (int i = 0; i < b0.cells.i; ++i) {
         const long c = L.idx(rotate_index(q, {i, j, k}, b0.cells));
-        out.r.push_back(b.Rc.at(c) - b.Rd.at(c));
+        out.r.push_back(lv.op[0].Rc.at(c) - lv.op[0].Rd.at(c));
       }
   return out;
 }
@@ -259,11 +255,10 @@ TEST(Operator, ResidualSameBitsForAnyThreadCount) {
                 s.q.y += 0.1 * (f - 1);
                 b.W.set(c, to_conservative(s, fp.gas));
               }
-          for (int q = 0; q < NVAR; ++q) std::fill(b.Rd.c[q].begin(), b.Rd.c[q].end(), 0.25);
-          fill_ghosts(lv, fp);
-          spectral_radii(lv, fp);
-          residual(lv, fp, true, beta);
-          results.push_back({b.Rc, b.Rd});
+          Field& Rd = lv.op[0].Rd;
+          for (int q = 0; q < NVAR; ++q) std::fill(Rd.c[q].begin(), Rd.c[q].end(), 0.25);
+          evaluate(lv, fp, {.beta = beta});
+          results.push_back({lv.op[0].Rc, Rd});
         }
         for (std::size_t t = 1; t < results.size(); ++t)
           for (int part = 0; part < 2; ++part)

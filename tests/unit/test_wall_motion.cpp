@@ -109,19 +109,21 @@ TEST(MultigridWallMotion, CoarseLevelsGetRotatedNormals) {
   mg.set_wall_motion(w.area, w.vbn, w.centre);
   for (int l = 0; l < mg.levels(); ++l) {
     const Level& lv = mg.level(l);
-    for (const BoundaryFaces& bf : lv.boundaries) {
+    for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
+      const BoundaryFaces& bf = lv.boundaries[p];
+      const BoundaryMotion& mo = lv.motion[p];
       if (bf.type != BcType::Wall) {
-        EXPECT_TRUE(bf.normal.empty());
+        EXPECT_TRUE(mo.normal.empty());
         continue;
       }
       const FaceView& v = bf.view;
-      ASSERT_EQ(int(bf.normal.size()), v.count()) << "level " << l;
-      ASSERT_EQ(int(bf.vbn.size()), v.count()) << "level " << l;
+      ASSERT_EQ(int(mo.normal.size()), v.count()) << "level " << l;
+      ASSERT_EQ(int(mo.vbn.size()), v.count()) << "level " << l;
       const int d = side_dir(v.side);
       for (int mm = 0; mm < v.nm; ++mm)
         for (int ll = 0; ll < v.nl; ++ll) {
           const Vec3 S = lv.blocks[v.block].geo.face(d, v.face(ll, mm));
-          expect_near(bf.normal[ll + v.nl * mm], (v.sign / norm(S)) * r.rotate(S), 1e-14,
+          expect_near(mo.normal[ll + v.nl * mm], (v.sign / norm(S)) * r.rotate(S), 1e-14,
                       "level " + std::to_string(l));
         }
     }
@@ -158,7 +160,7 @@ TEST(MultigridWallMotion, CoarseVelocityIsTheAreaMeanOfTheFineFaces) {
         // Face c of this level spans fine nodes c·2^l … (c + 1)·2^l along i, and k = 0 … 1.
         const Vec3 mid = 0.25 * (b.node(c * ratio, j, 0) + b.node((c + 1) * ratio, j, 0) +
                                  b.node(c * ratio, j, 1) + b.node((c + 1) * ratio, j, 1));
-        EXPECT_NEAR(bf.vbn[c], dot(r.velocity(mid), r.rotate(n0)), 1e-14)
+        EXPECT_NEAR(mg.level(l).motion[p].vbn[c], dot(r.velocity(mid), r.rotate(n0)), 1e-14)
             << "level " << l << " face " << c;
       }
     }

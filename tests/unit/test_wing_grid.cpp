@@ -241,9 +241,7 @@ TEST(WingGrid, FreeStreamPreservedThroughWakeCutAndTipSheet) {
         for (int i = 0; i < L.n.i; ++i) interior[L.idx(i, j, k)] = true;
     for (long c = 0; c < L.size; ++c)
       if (!interior[c]) b.W.c[0][c] = 7.0;  // spoiled ghost
-    fill_ghosts(lv, fp);
-    spectral_radii(lv, fp);
-    residual(lv, fp, true, 1.0);
+    evaluate(lv, fp);
     real worst = 0;
     for (int k = 0; k < L.n.k; ++k)
       for (int j = 0; j < L.n.j; ++j)
@@ -253,7 +251,7 @@ TEST(WingGrid, FreeStreamPreservedThroughWakeCutAndTipSheet) {
           for (int d = 0; d < 3; ++d)
             area += norm(b.geo.face(d, c)) + norm(b.geo.face(d, c + L.stride(d)));
           for (int q = 0; q < NVAR; ++q)
-            worst = std::max(worst, std::abs(b.Rc.c[q][c] - b.Rd.c[q][c]) / area);
+            worst = std::max(worst, std::abs(lv.op[0].Rc.c[q][c] - lv.op[0].Rd.c[q][c]) / area);
         }
     EXPECT_LE(worst, 1e-12);
   }

@@ -96,9 +96,7 @@ Errors truncation_errors(int n, bool three_d, DissipationParams::Kind kind) {
       for (int i = 0; i < L.n.i; ++i)
         b.W.set(L.idx(i, j, k),
                 to_conservative(exact(b.geo.centre[b.interior_index(i, j, k)], three_d), fp.gas));
-  fill_ghosts(lv, fp);
-  spectral_radii(lv, fp);
-  residual(lv, fp, true, 1.0);
+  evaluate(lv, fp);
   auto inside = [](int c, int m) { return 4 * c + 2 >= m && 4 * c + 2 <= 3 * m; };
   Errors e;
   long count = 0;
@@ -111,7 +109,7 @@ Errors truncation_errors(int n, bool three_d, DissipationParams::Kind kind) {
         const State div =
             exact_divergence(b.geo.centre[b.interior_index(i, j, k)], three_d, fp.gas);
         for (int q = 0; q < NVAR; ++q) {
-          const real tc = b.Rc.c[q][c] / v - div[q], td = b.Rd.c[q][c] / v;
+          const real tc = lv.op[0].Rc.c[q][c] / v - div[q], td = lv.op[0].Rd.c[q][c] / v;
           e.convective += tc * tc;
           e.dissipation += td * td;
           e.full += (tc - td) * (tc - td);
