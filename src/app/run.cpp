@@ -22,6 +22,7 @@
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
+#include "mesh/quality.hpp"
 #include "solver/multigrid.hpp"
 #include "structure/identify.hpp"
 
@@ -383,6 +384,13 @@ int run_case(const RunOptions& o) {
         "{} thread(s)\n",
         c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
         par::threads());
+  const GridQuality quality = grid_quality(grid);
+  if (!o.quiet)
+    fmt::print(
+        "stillgrid: grid quality — aspect ratio {:.4g}, skew {:.3g} deg, volume ratio {:.3g}, "
+        "minimum volume {:.3g} ({})\n",
+        quality.max_aspect_ratio.value, quality.max_skew_deg.value, quality.max_volume_ratio.value,
+        quality.min_volume.value, quality.min_volume.where);
 
   const std::string settings = restart_settings(c);
   const std::uint64_t grid_hash = grid_fingerprint(grid);
@@ -479,6 +487,17 @@ int run_case(const RunOptions& o) {
     s["fmg_work_fine_cycles"] = mg.full_multigrid_work(c.multigrid.fmg_cycles);
   }
   s["memory_bytes_per_cell"] = mg.memory_bytes() / double(grid.cell_count());
+  {
+    nlohmann::json& q = s["grid_quality"];
+    const auto put = [&](const char* key, const GridQuality::Worst& w) {
+      q[key] = w.value;
+      q[std::string(key) + "_at"] = w.where;
+    };
+    put("max_aspect_ratio", quality.max_aspect_ratio);
+    put("max_skew_deg", quality.max_skew_deg);
+    put("max_volume_ratio", quality.max_volume_ratio);
+    put("min_volume", quality.min_volume);
+  }
   if (!failure.empty()) s["failure"] = failure;
   write_history_csv(steady_csv, res.history);
   if (code != 3 && !stopped && c.time.enabled) {

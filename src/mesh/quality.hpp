@@ -1,0 +1,26 @@
+// Cell quality of a grid, as the case summary reports it. Per cell and grid direction d, the
+// cell's extent e_d is the vector from the centre of its low d face to that of its high d face
+// (face centre: the mean of its four nodes). Directions with one cell (a 2D slab's thickness)
+// take no part.
+//   aspect ratio  max |e_a| / min |e_b| over the cell's directions;
+//   skew          90° minus the smallest angle between two of its e_d (0 for orthogonal cells);
+//   volume ratio  the larger over the smaller volume of two cells that share a face in a block;
+//   min volume    the smallest cell volume (the solver's, mesh/metrics.hpp).
+#pragma once
+#include <string>
+
+#include "mesh/grid.hpp"
+
+namespace sg {
+
+struct GridQuality {
+  struct Worst {
+    real value = 0;
+    std::string where;  // "block 'name' cell (i, j, k)"
+  };
+  Worst max_aspect_ratio, max_skew_deg, max_volume_ratio, min_volume;
+};
+
+GridQuality grid_quality(const Grid& g);
+
+}  // namespace sg
