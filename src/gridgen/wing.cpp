@@ -33,8 +33,11 @@ int refined(int n, double f) {
   return 4 * std::max(1, int(std::lround(f * n / 4)));
 }
 
+// The grid family of the convergence study: ×1, ×1.5, ×2, ×3, ×4 cells per direction (the
+// default AGARD case: 30 720, 103 680, 245 760, 829 440 and 1 966 080 cells).
 double refinement_factor(int r) {
-  return r == 0 ? 1.0 : (r == 1 ? 1.5 : 2.0);
+  constexpr double f[] = {1.0, 1.5, 2.0, 3.0, 4.0};
+  return f[r];
 }
 
 // Blend weight b(d) of the planform map, d the distance from the unit chord segment: 1 in the
@@ -181,8 +184,10 @@ void validate(const WingSpec& s) {
   if (s.tip_le_x && !(std::abs(*s.tip_le_x) <= 3 * s.semispan))
     input_error("WingSpec.tip_le_x = {}: expected a leading-edge x of the tip within 3 semispans",
                 *s.tip_le_x);
-  if (s.refinement < 0 || s.refinement > 2)
-    input_error("WingSpec.refinement = {}: expected 0 (default), 1 (x1.5) or 2 (x2)", s.refinement);
+  if (s.refinement < 0 || s.refinement > 4)
+    input_error(
+        "WingSpec.refinement = {}: expected 0 (default), 1 (x1.5), 2 (x2), 3 (x3) or 4 (x4)",
+        s.refinement);
   if (s.n_chord < 16 || s.n_chord % 2 != 0)
     input_error("WingSpec.n_chord = {}: expected an even number of wall cells >= 16", s.n_chord);
   if (s.n_wake < 2)

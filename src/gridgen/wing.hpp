@@ -54,8 +54,8 @@ struct WingSpec {
   double sweep_quarter_chord_deg = 45.0;  // quarter-chord sweep; gives the tip leading edge
   std::optional<double> tip_le_x;         // m, leading-edge x of the tip (root LE at x = 0);
                                           // when set it replaces the sweep
-  int refinement = 0;  // grid study level: 0 the counts below, 1 ×1.5, 2 ×2 per direction
-                       // (rounded to multiples of 4 cells per segment)
+  int refinement = 0;  // grid study level: 0 the counts below, 1 ×1.5, 2 ×2, 3 ×3, 4 ×4 per
+                       // direction (rounded to multiples of 4 cells per segment)
   // Cell counts. Three multigrid levels need every segment a multiple of 4: n_chord / 2,
   // n_wake, n_normal, n_span + n_tip_closure (the wall patch) and n_outboard (the tip sheet).
   int n_chord = 64;        // wall cells around the section (both surfaces), even, >= 16

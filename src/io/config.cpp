@@ -210,7 +210,7 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
     s.read("n_span", g.n_span, 2, 1 << 14);
     s.read("n_tip_closure", g.n_tip_closure, 1, 1 << 14);
     s.read("n_outboard", g.n_outboard, 1, 1 << 14);
-    s.read("refinement", g.refinement, 0, 2);
+    s.read("refinement", g.refinement, 0, 4);
     s.read("span_farfield", g.span_farfield, 10.0, 1e4);
   }
   s.read("file", g.file);

@@ -103,6 +103,16 @@ TEST(WingGrid, RefinedLevelsValidateAndAllowThreeMultigridLevels) {
     EXPECT_LT(q.max_volume_ratio, 10) << "refinement " << r;
     EXPECT_NEAR(q.tip_spacing, wing_layout(s).tip_spacing, 1e-12);
   }
+  // The two finest levels of the family, by their layout only (millions of cells): ×3 and ×4
+  // per direction, and still three multigrid levels.
+  const Index3 finer[2] = {{288, 72, 84}, {384, 96, 112}};
+  for (int r = 3; r <= 4; ++r) {
+    WingSpec s;
+    s.refinement = r;
+    const WingLayout l = wing_layout(s);
+    EXPECT_EQ((Index3{l.ni, l.nj, l.nk}), finer[r - 3]) << "refinement " << r;
+    for (int n : {l.ni, l.nj, l.nk}) EXPECT_EQ(n % 4, 0) << "refinement " << r;
+  }
 }
 
 TEST(WingGrid, CellVolumesPositiveAndMetricsClosed) {
