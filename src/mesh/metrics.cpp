@@ -27,6 +27,19 @@ Vec3 face_area(const Block& b, int d, Index3 n0) {
   return face_area(b, d, n0, nullptr);
 }
 
+Vec3 face_centre(const Block& b, int d, Index3 n0) {
+  const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+  Vec3 x{};
+  for (int a = 0; a < 2; ++a)
+    for (int c = 0; c < 2; ++c) {
+      Index3 q = n0;
+      q[t1] += a;
+      q[t2] += c;
+      x += b.node(q.i, q.j, q.k);
+    }
+  return 0.25 * x;
+}
+
 real hex_volume(const Vec3 x[8]) {
   // V = ⅓ Σ_f (x̄_f − x_c)·S_f over the six bilinear faces, outward.
   Vec3 xc{};

@@ -33,6 +33,10 @@ BlockGeometry compute_geometry(const Block& b, const std::string& source,
 // x_b).
 Vec3 face_area(const Block& b, int d, Index3 n0);
 
+// Centre (the mean of the four nodes) of the face normal to d whose lowest node is n0: the face
+// centres of the loads and of the grid quality.
+Vec3 face_centre(const Block& b, int d, Index3 n0);
+
 // Volume of the hexahedron with nodes x[di + 2 dj + 4 dk], by the same face formula as the cells.
 real hex_volume(const Vec3 x[8]);
 

@@ -12,20 +12,6 @@ namespace sg {
 
 namespace {
 
-// Centre of the face normal to d at node index n0[d] of the cell with lowest node n0.
-Vec3 face_centre(const Block& b, int d, Index3 n0) {
-  const int t1 = (d + 1) % 3, t2 = (d + 2) % 3;
-  Vec3 x{};
-  for (int a = 0; a < 2; ++a)
-    for (int c = 0; c < 2; ++c) {
-      Index3 q = n0;
-      q[t1] += a;
-      q[t2] += c;
-      x += b.node(q.i, q.j, q.k);
-    }
-  return 0.25 * x;
-}
-
 std::string cell_name(const Block& b, int i, int j, int k) {
   return fmt::format("block '{}' cell ({}, {}, {})", b.name, i, j, k);
 }

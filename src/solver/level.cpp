@@ -138,21 +138,13 @@ void update_face_centres(Level& lv, const Grid& grid) {
     const FaceView& v = bf.view;
     const Block& blk = grid.blocks[v.block];
     const Layout& L = lv.blocks[v.block].lay();
-    const int d = side_dir(v.side), t1 = (d + 1) % 3, t2 = (d + 2) % 3;
+    const int d = side_dir(v.side);
     bf.centre.resize(v.count());
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
         Index3 n0 = L.cell(v.cell(l, m));
         if (side_high(v.side)) n0[d] += 1;
-        Vec3 x{};
-        for (int a = 0; a < 2; ++a)
-          for (int c = 0; c < 2; ++c) {
-            Index3 q = n0;
-            q[t1] += a;
-            q[t2] += c;
-            x += blk.node(q.i, q.j, q.k);
-          }
-        bf.centre[l + v.nl * m] = 0.25 * x;
+        bf.centre[l + v.nl * m] = face_centre(blk, d, n0);
       }
   }
 }

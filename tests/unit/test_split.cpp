@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/cgrid.hpp"
+#include "../support/wing.hpp"
 #include "gridgen/airfoil.hpp"
 #include "gridgen/wing.hpp"
 #include "mesh/split.hpp"
@@ -99,7 +100,7 @@ TEST(SplitBlock, CGridResidualIsTheSameBitsAcrossEveryKindOfCut) {
   for (auto [d, at] : {std::pair{0, 4}, std::pair{0, 16}, std::pair{0, b.cells.i / 2},
                        std::pair{0, b.cells.i - 20}, std::pair{1, 2}, std::pair{1, 8}}) {
     SCOPED_TRACE(::testing::Message() << "cut along "
-                                    << "ijk"[d] << " at " << at);
+                                      << "ijk"[d] << " at " << at);
     const Grid c = split_block(g, 0, d, at);
     ASSERT_EQ(c.blocks.size(), 2u);
     expect_same_residuals(g, c, fp);
@@ -113,14 +114,7 @@ TEST(SplitBlock, CGridResidualIsTheSameBitsAcrossEveryKindOfCut) {
 }
 
 TEST(SplitBlock, WingResidualIsTheSameBitsWithSubBlocksAcrossTheTip) {
-  gridgen::WingSpec s;
-  s.n_chord = 32;
-  s.n_wake = 8;
-  s.n_normal = 12;
-  s.n_span = 6;
-  s.n_tip_closure = 2;
-  s.n_outboard = 4;
-  const Grid g = gridgen::make_wing_grid(s);
+  const Grid g = gridgen::make_wing_grid(sg::testing::small_wing());
   const Grid many = split_blocks(g, g.cell_count() / 8, 2);
   EXPECT_GE(many.blocks.size(), 8u);
   expect_same_residuals(g, many, params(0.96, 1.0));

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "../support/wing.hpp"
 #include "core/error.hpp"
 #include "gridgen/naca.hpp"
 #include "gridgen/wing.hpp"
@@ -33,14 +34,7 @@ const Grid& default_grid() {
 
 // A small grid for the operator tests (fewer cells, same topology).
 WingSpec small_spec() {
-  WingSpec s;
-  s.n_chord = 32;
-  s.n_wake = 8;
-  s.n_normal = 12;
-  s.n_span = 6;
-  s.n_tip_closure = 2;
-  s.n_outboard = 4;
-  return s;
+  return sg::testing::small_wing();
 }
 
 const Connection* find_connection(const Grid& g, const std::string& name) {
@@ -344,7 +338,7 @@ TEST(WingGrid, BadSpecsGiveNamedErrors) {
   expect_error("semispan", [](WingSpec& s) { s.semispan = NAN; });
   expect_error("sweep_quarter_chord_deg", [](WingSpec& s) { s.sweep_quarter_chord_deg = 80; });
   expect_error("tip_le_x", [](WingSpec& s) { s.tip_le_x = 100.0; });
-  expect_error("refinement", [](WingSpec& s) { s.refinement = 3; });
+  expect_error("refinement", [](WingSpec& s) { s.refinement = 5; });
   expect_error("n_chord", [](WingSpec& s) { s.n_chord = 63; });
   expect_error("n_wake", [](WingSpec& s) { s.n_wake = 1; });
   expect_error("n_normal", [](WingSpec& s) { s.n_normal = 2; });
