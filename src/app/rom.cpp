@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -70,9 +71,12 @@ CLI::App* add_rom_command(CLI::App& app, RomOptions& o) {
       ->delimiter(',');
   r->add_option("--amplitude", o.amplitude, "peak generalised displacement of the pulses (1e-4)");
   r->add_option("--duration", o.duration, "seconds simulated per pulse run (0.15)");
-  r->add_option("--lags", o.lags, "lag roots of the rational-function fit (4)");
+  r->add_option("--lags", o.lags, "lag roots of the rational-function fit (8)");
   r->add_option("--linear", o.linear, "the linear-theory table shown with the results");
   r->add_option("--compare", o.compare, "a `stillgrid boundary` directory to put beside");
+  r->add_flag("--continuous", o.continuous,
+              "the modal equations in continuous time (default: BDF2 on the runs' step, as the "
+              "time-domain runs integrate them)");
   r->add_flag("--rerun", o.rerun, "run the pulse runs again even where finished ones exist");
   return r;
 }
@@ -116,6 +120,13 @@ int run_rom(const RomOptions& o) {
     sets.push_back("wall.method=transpiration");
     sets.push_back(fmt::format("aeroelastic.duration={}", o.duration));
     sets.push_back(fmt::format("aeroelastic.pulse_amplitude={}", o.amplitude));
+    // The inner iterations of a pulse run to a force change far below the pulse's own loads:
+    // the case's time.force_tol (1e-5 in CL, CM) stops them after 3 cycles at this amplitude,
+    // 0.2 orders of residual drop, where a coupled run goes on until the structure settles;
+    // such unconverged loads left 5 % of the GAF unexplained and the flutter point 10 % off.
+    if (std::none_of(o.overrides.begin(), o.overrides.end(),
+                     [](const std::string& s) { return s.starts_with("time.force_tol="); }))
+      sets.push_back(fmt::format("time.force_tol={}", 1e-4 * std::abs(o.amplitude)));
     const CaseConfig c = load_case(o.case_path, sets);
     std::vector<structure::PulseRun> runs;
     nlohmann::json ae;
@@ -184,8 +195,14 @@ int run_rom(const RomOptions& o) {
     const structure::GafSamples gaf =
         structure::gaf_from_pulses(runs, a.b_s, u, 0.5 * rho * u * u, k_max);
     rom.rfa = structure::fit_rfa(gaf, {}, o.lags);
-    const structure::RomFlutter f =
+    // The continuous-time structure, then (the result) the BDF2 structure of the time-domain
+    // runs on the pulse runs' step.
+    const structure::RomFlutter fc =
         structure::rom_flutter(rom, o.vf_range[0] * to_u, o.vf_range[1] * to_u, 400);
+    if (!o.continuous) rom.dt = runs[0].dt;
+    const structure::RomFlutter f =
+        o.continuous ? fc
+                     : structure::rom_flutter(rom, o.vf_range[0] * to_u, o.vf_range[1] * to_u, 400);
     // The root locus over the V_f range.
     std::string locus = "vf,root,zeta,freq_ratio\n";
     for (int i = 0; i <= 100; ++i) {
@@ -204,18 +221,23 @@ int run_rom(const RomOptions& o) {
     std::vector<double> others;
     for (double s : f.other_speeds) others.push_back(s / to_u);
     const std::string label = f.speed ? fmt::format("branch {}", f.branch + 1) : "";
-    nlohmann::json mj = {{"mach", mach},
-                         {"vf", vf_f ? nlohmann::json(*vf_f) : nlohmann::json(nullptr)},
-                         {"freq_ratio", fr_f ? nlohmann::json(*fr_f) : nlohmann::json(nullptr)},
-                         {"other_crossings_vf", others},
-                         {"branch", f.branch + 1},
-                         {"note", f.note},
-                         {"rfa_rms_error", rom.rfa.rms_error},
-                         {"rfa_lags", rom.rfa.beta},
-                         {"k_max", gaf.k.back()},
-                         {"pulse_speed", u},
-                         {"pulse_amplitude", o.amplitude},
-                         {"dt_seconds", runs[0].dt}};
+    nlohmann::json mj = {
+        {"mach", mach},
+        {"vf", vf_f ? nlohmann::json(*vf_f) : nlohmann::json(nullptr)},
+        {"freq_ratio", fr_f ? nlohmann::json(*fr_f) : nlohmann::json(nullptr)},
+        {"other_crossings_vf", others},
+        {"branch", f.branch + 1},
+        {"structure", o.continuous ? "continuous" : "BDF2"},
+        {"vf_continuous", fc.speed ? nlohmann::json(*fc.speed / to_u) : nlohmann::json(nullptr)},
+        {"freq_ratio_continuous",
+         fc.speed ? nlohmann::json(*fc.omega / a.omega_alpha) : nlohmann::json(nullptr)},
+        {"note", f.note},
+        {"rfa_rms_error", rom.rfa.rms_error},
+        {"rfa_lags", rom.rfa.beta},
+        {"k_max", gaf.k.back()},
+        {"pulse_speed", u},
+        {"pulse_amplitude", o.amplitude},
+        {"dt_seconds", runs[0].dt}};
     write_file_atomic(mdir + "/rom.json", mj.dump(2) + "\n");
     const FlutterCondition* e = row(table, mach);
     const FlutterCondition* l = row(linear, mach);
@@ -240,11 +262,14 @@ int run_rom(const RomOptions& o) {
         fmt::format("{},reduced-order,{},{},,{},{},{},{},{},{},{}\n", mach, cell(vf_f), cell(fr_f),
                     label, f.speed ? "found" : "no-bracket", n, cell(e->vf), cell(e->freq_ratio),
                     cell(l ? l->vf : std::nullopt), cell(l ? l->freq_ratio : std::nullopt));
-    fmt::print("[M={:.3f}] reduced-order: V_f = {}, w_f/w_a = {} ({}; fit error {:.2e}){}\n", mach,
-               cell(vf_f), cell(fr_f), f.speed ? label : f.note, rom.rfa.rms_error,
-               others.empty()
-                   ? ""
-                   : fmt::format("; other crossings at V_f = {:.4f}", fmt::join(others, ", ")));
+    fmt::print(
+        "[M={:.3f}] reduced-order: V_f = {}, w_f/w_a = {} ({}; fit error {:.2e}; continuous-time "
+        "structure: {}, {}){}\n",
+        mach, cell(vf_f), cell(fr_f), f.speed ? label : f.note, rom.rfa.rms_error,
+        cell(fc.speed ? std::optional(*fc.speed / to_u) : std::nullopt),
+        cell(fc.speed ? std::optional(*fc.omega / a.omega_alpha) : std::nullopt),
+        others.empty() ? ""
+                       : fmt::format("; other crossings at V_f = {:.4f}", fmt::join(others, ", ")));
     std::fflush(stdout);
     nlohmann::json j = {{"case", o.case_path}, {"method", "reduced-order"}, {"points", points}};
     // The time-domain points of a boundary directory, beside.

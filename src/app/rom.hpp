@@ -23,7 +23,8 @@ struct RomOptions {
   std::vector<double> vf_range{0.1, 1.0};  // the V_f range of the root locus and the search
   double amplitude = 1e-4;                 // the pulse's peak ξ
   double duration = 0.15;                  // s, each pulse run
-  int lags = 4;                            // lag roots of the rational-function fit
+  int lags = 8;                            // lag roots of the rational-function fit
+  bool continuous = false;                 // the modal equations in continuous time
   bool rerun = false;
   std::string linear = "@data/agard445_flutter_sdpm_linear_computed.csv";
   std::string compare;  // a `stillgrid boundary` directory whose points are put beside

@@ -165,12 +165,36 @@ Eigen::MatrixXd AeroelasticRom::system(double u) const {
   return A;
 }
 
+CMatrix AeroelasticRom::dynamic_matrix(cd s, double u) const {
+  const int n = int(modes.size());
+  const cd d = dt > 0 ? (3.0 - 4.0 * std::exp(-s * dt) + std::exp(-2.0 * s * dt)) / (2 * dt) : s;
+  CMatrix t = -0.5 * rho * u * u * rfa.eval(s * b / u);
+  for (int i = 0; i < n; ++i) {
+    const ModeParams& m = modes[i];
+    t(i, i) += m.mass * (d * d + 2 * m.zeta * m.omega * d + m.omega * m.omega);
+  }
+  return t;
+}
+
 std::vector<RomRoot> AeroelasticRom::roots(double u) const {
   const Eigen::EigenSolver<Eigen::MatrixXd> es(system(u), false);
   std::vector<RomRoot> out;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-    const cd s = es.eigenvalues()(i);
+    cd s = es.eigenvalues()(i);
     if (s.imag() <= 1e-9 * std::abs(s)) continue;
+    if (dt > 0) {  // Newton on det T(s) from the continuous root
+      bool converged = false;
+      for (int it = 0; it < 40 && !converged; ++it) {
+        const cd h = 1e-7 * std::abs(s);
+        const cd f = dynamic_matrix(s, u).determinant();
+        const cd df = (dynamic_matrix(s + h, u).determinant() - f) / h;
+        if (!(std::abs(df) > 0)) break;
+        const cd step = f / df;
+        s -= step;
+        converged = std::abs(step) < 1e-11 * std::abs(s);
+      }
+      if (!converged || s.imag() <= 1e-9 * std::abs(s)) continue;
+    }
     out.push_back({s, -s.real() / std::abs(s), std::abs(s)});
   }
   std::sort(out.begin(), out.end(),

@@ -16,6 +16,13 @@
 //                  (M − q∞ (b/U)² A2) ξ'' = −(K − q∞ A0) ξ − (C − q∞ (b/U) A1) ξ' + q∞ Σ A_{l+2}
 //                  x_l
 //                its complex eigenvalues s = −ζω_n ± iω_n√(1−ζ²) the aeroelastic branches.
+//   BDF2 (dt > 0) the modal equations as the time-domain runs integrate them: ξ' and ξ'' by the
+//                BDF2 difference D(z) = (3 − 4/z + 1/z²)/(2Δt), z = e^{sΔt}, so each oscillatory
+//                root of the state space is refined by Newton on
+//                  det T(s) = det(M D² + C D + K − q∞ Q̂(s b/U)) = 0,
+//                the GAF fit standing for the discrete loads at z (they were measured on the
+//                same step); s = ln z / Δt is what the damping identification of a time-domain
+//                run sees (BDF2 damps a pure oscillator by ζ ≈ 7e-4 at 44 steps per cycle).
 //   flutter      the lowest speed at which the damping of an oscillatory branch crosses zero,
 //                from a scan of the speed range refined by bisection; further crossings (a hump
 //                mode) reported.
@@ -84,8 +91,12 @@ struct AeroelasticRom {
   Rfa rfa;
   double b = 1;
   double rho = 1;
+  double dt = 0;  // [s] > 0: the modal equations by BDF2 on this step, as in the time domain
   Eigen::MatrixXd system(double speed) const;  // A(U)
-  // The oscillatory roots (Im s > 0), by increasing ω.
+  // T(s) = M D(s)² + C D(s) + K − q∞ Q̂(s b/U), D(s) = s (dt = 0) or the BDF2 difference.
+  CMatrix dynamic_matrix(std::complex<double> s, double speed) const;
+  // The oscillatory roots (Im s > 0), by increasing ω; with dt > 0 refined to the BDF2
+  // structure (a root whose Newton iteration does not converge is left out).
   std::vector<RomRoot> roots(double speed) const;
 };
 

@@ -245,3 +245,38 @@ TEST(ReducedOrder, PulseRunsMustBeOnePerModeOfEqualLength) {
   b.q[1].resize(10);
   EXPECT_THROW(gaf_from_pulses({a, b}, 1, 1, 1), sg::InputError);
 }
+
+// With dt > 0 the model's roots are those of the modal equations as the time-domain runs
+// integrate them: here without aerodynamics (all GAF matrices zero), against the step map of the
+// integrator itself (bdf_mode_step on (ξⁿ, vⁿ, ξⁿ⁻¹, vⁿ⁻¹)), whose eigenvalues z give
+// s = ln z / Δt. Broken by hand: dt = 0 in the model (the continuous roots) fails by ζ ≈ 5e-3.
+TEST(ReducedOrder, Bdf2StructureHasTheRootsOfTheModalIntegrator) {
+  AeroelasticRom rom;
+  rom.modes = {{50.0, 0.02, 1.0}, {120.0, 0.0, 2.0}};
+  rom.rfa.beta = {0.1};
+  rom.rfa.a.assign(4, Eigen::MatrixXd::Zero(2, 2));
+  const double dt = 2 * kPi / 50 / 20;
+  rom.dt = dt;
+  const auto roots = rom.roots(100.0);
+  ASSERT_EQ(roots.size(), 2u);
+  const Bdf2Weights w = bdf2_weights(dt, dt);
+  for (int m = 0; m < 2; ++m) {
+    Eigen::Matrix4d step;
+    for (int c = 0; c < 4; ++c) {
+      double e[4] = {0, 0, 0, 0};
+      e[c] = 1;
+      const ModeValue next = bdf_mode_step(rom.modes[m], w, dt, {e[0], e[1]}, {e[2], e[3]}, 0.0);
+      step.col(c) << next.xi, next.xi_dot, e[0], e[1];
+    }
+    const Eigen::Vector4cd z = step.eigenvalues();
+    std::complex<double> best = 0;
+    for (int i = 0; i < 4; ++i)
+      if (z(i).imag() > 0 && std::abs(z(i)) > std::abs(best)) best = z(i);
+    const std::complex<double> s = std::log(best) / dt;
+    const double zeta = -s.real() / std::abs(s);
+    EXPECT_NEAR(roots[m].omega / std::abs(s), 1.0, 1e-9) << m;
+    EXPECT_NEAR(roots[m].zeta, zeta, 1e-9) << m;
+    // BDF2 damps: the discrete root is more damped than the mode itself.
+    EXPECT_GT(roots[m].zeta, rom.modes[m].zeta + 1e-3) << m;
+  }
+}
