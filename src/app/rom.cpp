@@ -81,6 +81,24 @@ CLI::App* add_rom_command(CLI::App& app, RomOptions& o) {
   return r;
 }
 
+std::vector<std::string> pulse_run_sets(const RomOptions& o, double mach, int mode) {
+  std::vector<std::string> sets = o.overrides;
+  sets.push_back(fmt::format("aeroelastic.condition={}", mach));
+  sets.push_back("wall.method=transpiration");
+  sets.push_back(fmt::format("aeroelastic.duration={}", o.duration));
+  sets.push_back(fmt::format("aeroelastic.pulse_amplitude={}", o.amplitude));
+  // The inner iterations of a pulse run to a force change far below the pulse's own loads:
+  // the case's time.force_tol (1e-5 in CL, CM) stops them after 3 cycles at this amplitude,
+  // 0.2 orders of residual drop, where a coupled run goes on until the structure settles;
+  // such unconverged loads left 5 % of the GAF unexplained (default grid, M = 0.96: no flutter
+  // point in the range at all).
+  if (std::none_of(o.overrides.begin(), o.overrides.end(),
+                   [](const std::string& s) { return s.starts_with("time.force_tol="); }))
+    sets.push_back(fmt::format("time.force_tol={}", 1e-4 * std::abs(o.amplitude)));
+  if (mode > 0) sets.push_back(fmt::format("aeroelastic.pulse_mode={}", mode));
+  return sets;
+}
+
 int run_rom(const RomOptions& o) {
   if (o.vf_range.size() != 2 || !(o.vf_range[0] > 0 && o.vf_range[1] > o.vf_range[0]))
     input_error("--range: expected 0 < low < high");
@@ -115,25 +133,13 @@ int run_rom(const RomOptions& o) {
     const double mach = machs[im];
     const std::string mdir = fmt::format("{}/M{:.3f}", dir, mach);
     prepare_output_dir(mdir);
-    std::vector<std::string> sets = o.overrides;
-    sets.push_back(fmt::format("aeroelastic.condition={}", mach));
-    sets.push_back("wall.method=transpiration");
-    sets.push_back(fmt::format("aeroelastic.duration={}", o.duration));
-    sets.push_back(fmt::format("aeroelastic.pulse_amplitude={}", o.amplitude));
-    // The inner iterations of a pulse run to a force change far below the pulse's own loads:
-    // the case's time.force_tol (1e-5 in CL, CM) stops them after 3 cycles at this amplitude,
-    // 0.2 orders of residual drop, where a coupled run goes on until the structure settles;
-    // such unconverged loads left 5 % of the GAF unexplained and the flutter point 10 % off.
-    if (std::none_of(o.overrides.begin(), o.overrides.end(),
-                     [](const std::string& s) { return s.starts_with("time.force_tol="); }))
-      sets.push_back(fmt::format("time.force_tol={}", 1e-4 * std::abs(o.amplitude)));
+    const std::vector<std::string> sets = pulse_run_sets(o, mach);
     const CaseConfig c = load_case(o.case_path, sets);
     std::vector<structure::PulseRun> runs;
     nlohmann::json ae;
     for (int j = 1; j <= n; ++j) {
       const std::string rdir = fmt::format("{}/pulse_mode{}", mdir, j);
-      std::vector<std::string> rs = sets;
-      rs.push_back(fmt::format("aeroelastic.pulse_mode={}", j));
+      const std::vector<std::string> rs = pulse_run_sets(o, mach, j);
       std::string key;
       for (const auto& s : rs) key += s + "\n";
       const nlohmann::json rec = read_json(rdir + "/rom_run.json");

@@ -1,0 +1,59 @@
+// A pulse run of the reduced-order route (app/rom.hpp) as `stillgrid rom` sets it up, on the
+// coarse AGARD 445.6 wing grid: while the pulse moves the wall, the dual-time inner iterations
+// must converge the loads (the case's own force tolerance, made for coupled runs, stopped them
+// after 3 cycles at 0.2–0.5 orders of residual drop, and the identified GAF then missed 5 % of the
+// forces). Broken by hand: without the force tolerance of pulse_run_sets the steps of the pulse
+// take 3 cycles and 0.2–0.5 orders, and the test fails.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "../support/scratch.hpp"
+#include "app/rom.hpp"
+#include "app/run.hpp"
+
+namespace {
+
+using sg::testing::ScratchDirTest;
+
+class RomPulseRun : public ScratchDirTest {};
+
+TEST_F(RomPulseRun, InnerIterationsConvergeWhileThePulseMovesTheWall) {
+  sg::app::RomOptions o;
+  o.case_path = STILLGRID_SOURCE_DIR "/cases/agard445";
+  o.overrides = {"grid.ni=48",    "grid.n_wake=8",         "grid.nj=8",
+                 "grid.n_span=4", "grid.n_outboard=4",     "multigrid.levels=2",
+                 "solver.cfl=4",  "solver.residual_drop=4"};
+  o.duration = 0.036;  // 22 steps: the pulse peaks at step 18 (6σ, σ = 3 steps)
+  sg::app::RunOptions r;
+  r.case_path = o.case_path;
+  r.overrides = sg::app::pulse_run_sets(o, 0.96, 1);
+  r.output = path("pulse");
+  r.quiet = true;
+  ASSERT_EQ(sg::app::run_case(r), 0);
+  std::ifstream in(path("pulse") + "/history.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, int> col;
+  {
+    std::stringstream hs(line);
+    int k = 0;
+    for (std::string c; std::getline(hs, c, ',');) col[c] = k++;
+  }
+  int pulse_steps = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    if (std::abs(v[col.at("xi1")]) < 0.1 * o.amplitude) continue;
+    ++pulse_steps;
+    EXPECT_GT(v[col.at("inner_cycles")], 3) << line;
+    EXPECT_GE(v[col.at("inner_drop_orders")], 0.5) << line;
+  }
+  EXPECT_GE(pulse_steps, 6);
+}
+
+}  // namespace
