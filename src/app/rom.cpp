@@ -140,7 +140,7 @@ int run_rom(const RomOptions& o) {
     for (int j = 1; j <= n; ++j) {
       const std::string rdir = fmt::format("{}/pulse_mode{}", mdir, j);
       const std::vector<std::string> rs = pulse_run_sets(o, mach, j);
-      std::string key;
+      std::string key = "pulse velocity: BDF2\n";  // not the exact derivative of older runs
       for (const auto& s : rs) key += s + "\n";
       const nlohmann::json rec = read_json(rdir + "/rom_run.json");
       nlohmann::json s = read_json(rdir + "/summary.json");

@@ -242,6 +242,7 @@ coupling::ModalWall make_modal_wall(const CaseConfig& c, const AeroelasticSetup&
       pulse.amplitude = a.pulse_amplitude;
       pulse.sigma = a.pulse_width > 0 ? a.pulse_width : 3 * ae.dt_seconds;
       pulse.t0 = 6 * pulse.sigma;
+      pulse.dt = ae.dt_seconds;  // the wall velocity a coupled run would give these ξ
       const int n = a.n_modes;
       wall.set_prescribed([pulse, n](double t) { return pulse.at(t, n); });
     }

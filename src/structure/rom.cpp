@@ -16,10 +16,13 @@ ModalState GaussianPulse::at(double t, int n_modes) const {
   ModalState s;
   s.xi.assign(n_modes, 0.0);
   s.xi_dot.assign(n_modes, 0.0);
-  const double x = (t - t0) / sigma;
-  const double g = amplitude * std::exp(-0.5 * x * x);
-  s.xi[mode] = g;
-  s.xi_dot[mode] = -g * x / sigma;
+  auto xi = [&](double tt) {
+    const double x = (tt - t0) / sigma;
+    return amplitude * std::exp(-0.5 * x * x);
+  };
+  s.xi[mode] = xi(t);
+  s.xi_dot[mode] = dt > 0 ? (3 * xi(t) - 4 * xi(t - dt) + xi(t - 2 * dt)) / (2 * dt)
+                          : -xi(t) * (t - t0) / (sigma * sigma);
   return s;
 }
 

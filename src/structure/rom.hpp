@@ -43,6 +43,9 @@ struct GaussianPulse {
   double amplitude = 1e-4;
   double sigma = 0.005;  // [s]
   double t0 = 0.03;      // [s], 6σ: the pulse starts from rest (e^{−18})
+  // [s] > 0: ξ' the BDF2 difference of ξ on this step, (3ξ(t) − 4ξ(t − Δt) + ξ(t − 2Δt))/(2Δt),
+  // the wall velocity a coupled run gives the same ξ samples; 0: the exact derivative.
+  double dt = 0;
   ModalState at(double t, int n_modes) const;
 };
 
