@@ -103,7 +103,7 @@ CMatrix Rfa::eval(cd p) const {
   return q;
 }
 
-Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
+Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags, double k_c) {
   if (s.k.size() < 4)
     input_error("reduced-order model: too few frequencies to fit ({})", s.k.size());
   const double k_max = *std::max_element(s.k.begin(), s.k.end());
@@ -114,6 +114,8 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
   const int L = int(beta.size()), nc = 3 + L, nk = int(s.k.size());
   const Eigen::Index n = s.q[0].rows();
   // Rows: Re and Im at each k; columns: the coefficients of A0, A1, A2, A_{l+2}.
+  if (k_c < 0) k_c = k_max / 8;
+  Eigen::VectorXd w(2 * nk);
   Eigen::MatrixXd basis(2 * nk, nc);
   for (int m = 0; m < nk; ++m) {
     const cd p(0, s.k[m]);
@@ -123,8 +125,9 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
       basis(2 * m, c) = f[c].real();
       basis(2 * m + 1, c) = f[c].imag();
     }
+    w(2 * m) = w(2 * m + 1) = k_c > 0 ? 1 / (1 + std::pow(s.k[m] / k_c, 2)) : 1.0;
   }
-  const auto qr = basis.colPivHouseholderQr();
+  const auto qr = (w.asDiagonal() * basis).colPivHouseholderQr();
   Rfa r;
   r.beta = beta;
   r.a.assign(nc, Eigen::MatrixXd::Zero(n, n));
@@ -137,7 +140,7 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
         rhs(2 * m + 1) = s.q[m](i, j).imag();
         top = std::max(top, std::abs(s.q[m](i, j)));
       }
-      const Eigen::VectorXd c = qr.solve(rhs);
+      const Eigen::VectorXd c = qr.solve(w.asDiagonal() * rhs);
       for (int k = 0; k < nc; ++k) r.a[k](i, j) = c(k);
       err += (basis * c - rhs).squaredNorm();
     }

@@ -80,7 +80,10 @@ struct Rfa {
 };
 
 // The lag roots, when `beta` is empty, log-spaced from k_max/80 to k_max/2 of the sampled range.
-Rfa fit_rfa(const GafSamples& s, std::vector<double> beta = {}, int n_lags = 4);
+// Each sample's residual is weighted by 1/(1 + (k/k_c)²), k_c = k_max/8 when `k_c` < 0, none when
+// 0: the aerodynamic damping (Im Q̂ at the flutter k, a few per cent of |Q̂|) is fitted where it
+// matters rather than the added-mass growth at high k. rms_error is of the unweighted residual.
+Rfa fit_rfa(const GafSamples& s, std::vector<double> beta = {}, int n_lags = 4, double k_c = -1);
 
 struct RomRoot {
   std::complex<double> s;      // eigenvalue [1/s]
