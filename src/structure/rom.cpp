@@ -16,10 +16,13 @@ ModalState GaussianPulse::at(double t, int n_modes) const {
   ModalState s;
   s.xi.assign(n_modes, 0.0);
   s.xi_dot.assign(n_modes, 0.0);
-  const double x = (t - t0) / sigma;
-  const double g = amplitude * std::exp(-0.5 * x * x);
-  s.xi[mode] = g;
-  s.xi_dot[mode] = -g * x / sigma;
+  auto xi = [&](double tt) {
+    const double x = (tt - t0) / sigma;
+    return amplitude * std::exp(-0.5 * x * x);
+  };
+  s.xi[mode] = xi(t);
+  s.xi_dot[mode] = dt > 0 ? (3 * xi(t) - 4 * xi(t - dt) + xi(t - 2 * dt)) / (2 * dt)
+                          : -xi(t) * (t - t0) / (sigma * sigma);
   return s;
 }
 
@@ -100,7 +103,7 @@ CMatrix Rfa::eval(cd p) const {
   return q;
 }
 
-Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
+Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags, double k_c) {
   if (s.k.size() < 4)
     input_error("reduced-order model: too few frequencies to fit ({})", s.k.size());
   const double k_max = *std::max_element(s.k.begin(), s.k.end());
@@ -111,6 +114,8 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
   const int L = int(beta.size()), nc = 3 + L, nk = int(s.k.size());
   const Eigen::Index n = s.q[0].rows();
   // Rows: Re and Im at each k; columns: the coefficients of A0, A1, A2, A_{l+2}.
+  if (k_c < 0) k_c = k_max / 8;
+  Eigen::VectorXd w(2 * nk);
   Eigen::MatrixXd basis(2 * nk, nc);
   for (int m = 0; m < nk; ++m) {
     const cd p(0, s.k[m]);
@@ -120,8 +125,9 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
       basis(2 * m, c) = f[c].real();
       basis(2 * m + 1, c) = f[c].imag();
     }
+    w(2 * m) = w(2 * m + 1) = k_c > 0 ? 1 / (1 + std::pow(s.k[m] / k_c, 2)) : 1.0;
   }
-  const auto qr = basis.colPivHouseholderQr();
+  const auto qr = (w.asDiagonal() * basis).colPivHouseholderQr();
   Rfa r;
   r.beta = beta;
   r.a.assign(nc, Eigen::MatrixXd::Zero(n, n));
@@ -134,7 +140,7 @@ Rfa fit_rfa(const GafSamples& s, std::vector<double> beta, int n_lags) {
         rhs(2 * m + 1) = s.q[m](i, j).imag();
         top = std::max(top, std::abs(s.q[m](i, j)));
       }
-      const Eigen::VectorXd c = qr.solve(rhs);
+      const Eigen::VectorXd c = qr.solve(w.asDiagonal() * rhs);
       for (int k = 0; k < nc; ++k) r.a[k](i, j) = c(k);
       err += (basis * c - rhs).squaredNorm();
     }
@@ -165,12 +171,36 @@ Eigen::MatrixXd AeroelasticRom::system(double u) const {
   return A;
 }
 
+CMatrix AeroelasticRom::dynamic_matrix(cd s, double u) const {
+  const int n = int(modes.size());
+  const cd d = dt > 0 ? (3.0 - 4.0 * std::exp(-s * dt) + std::exp(-2.0 * s * dt)) / (2 * dt) : s;
+  CMatrix t = -0.5 * rho * u * u * rfa.eval(s * b / u);
+  for (int i = 0; i < n; ++i) {
+    const ModeParams& m = modes[i];
+    t(i, i) += m.mass * (d * d + 2 * m.zeta * m.omega * d + m.omega * m.omega);
+  }
+  return t;
+}
+
 std::vector<RomRoot> AeroelasticRom::roots(double u) const {
   const Eigen::EigenSolver<Eigen::MatrixXd> es(system(u), false);
   std::vector<RomRoot> out;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-    const cd s = es.eigenvalues()(i);
+    cd s = es.eigenvalues()(i);
     if (s.imag() <= 1e-9 * std::abs(s)) continue;
+    if (dt > 0) {  // Newton on det T(s) from the continuous root
+      bool converged = false;
+      for (int it = 0; it < 40 && !converged; ++it) {
+        const cd h = 1e-7 * std::abs(s);
+        const cd f = dynamic_matrix(s, u).determinant();
+        const cd df = (dynamic_matrix(s + h, u).determinant() - f) / h;
+        if (!(std::abs(df) > 0)) break;
+        const cd step = f / df;
+        s -= step;
+        converged = std::abs(step) < 1e-11 * std::abs(s);
+      }
+      if (!converged || s.imag() <= 1e-9 * std::abs(s)) continue;
+    }
     out.push_back({s, -s.real() / std::abs(s), std::abs(s)});
   }
   std::sort(out.begin(), out.end(),

@@ -16,6 +16,13 @@
 //                  (M − q∞ (b/U)² A2) ξ'' = −(K − q∞ A0) ξ − (C − q∞ (b/U) A1) ξ' + q∞ Σ A_{l+2}
 //                  x_l
 //                its complex eigenvalues s = −ζω_n ± iω_n√(1−ζ²) the aeroelastic branches.
+//   BDF2 (dt > 0) the modal equations as the time-domain runs integrate them: ξ' and ξ'' by the
+//                BDF2 difference D(z) = (3 − 4/z + 1/z²)/(2Δt), z = e^{sΔt}, so each oscillatory
+//                root of the state space is refined by Newton on
+//                  det T(s) = det(M D² + C D + K − q∞ Q̂(s b/U)) = 0,
+//                the GAF fit standing for the discrete loads at z (they were measured on the
+//                same step); s = ln z / Δt is what the damping identification of a time-domain
+//                run sees (BDF2 damps a pure oscillator by ζ ≈ 7e-4 at 44 steps per cycle).
 //   flutter      the lowest speed at which the damping of an oscillatory branch crosses zero,
 //                from a scan of the speed range refined by bisection; further crossings (a hump
 //                mode) reported.
@@ -36,6 +43,9 @@ struct GaussianPulse {
   double amplitude = 1e-4;
   double sigma = 0.005;  // [s]
   double t0 = 0.03;      // [s], 6σ: the pulse starts from rest (e^{−18})
+  // [s] > 0: ξ' the BDF2 difference of ξ on this step, (3ξ(t) − 4ξ(t − Δt) + ξ(t − 2Δt))/(2Δt),
+  // the wall velocity a coupled run gives the same ξ samples; 0: the exact derivative.
+  double dt = 0;
   ModalState at(double t, int n_modes) const;
 };
 
@@ -70,7 +80,10 @@ struct Rfa {
 };
 
 // The lag roots, when `beta` is empty, log-spaced from k_max/80 to k_max/2 of the sampled range.
-Rfa fit_rfa(const GafSamples& s, std::vector<double> beta = {}, int n_lags = 4);
+// Each sample's residual is weighted by 1/(1 + (k/k_c)²), k_c = k_max/8 when `k_c` < 0, none when
+// 0: the aerodynamic damping (Im Q̂ at the flutter k, a few per cent of |Q̂|) is fitted where it
+// matters rather than the added-mass growth at high k. rms_error is of the unweighted residual.
+Rfa fit_rfa(const GafSamples& s, std::vector<double> beta = {}, int n_lags = 4, double k_c = -1);
 
 struct RomRoot {
   std::complex<double> s;      // eigenvalue [1/s]
@@ -84,8 +97,12 @@ struct AeroelasticRom {
   Rfa rfa;
   double b = 1;
   double rho = 1;
+  double dt = 0;  // [s] > 0: the modal equations by BDF2 on this step, as in the time domain
   Eigen::MatrixXd system(double speed) const;  // A(U)
-  // The oscillatory roots (Im s > 0), by increasing ω.
+  // T(s) = M D(s)² + C D(s) + K − q∞ Q̂(s b/U), D(s) = s (dt = 0) or the BDF2 difference.
+  CMatrix dynamic_matrix(std::complex<double> s, double speed) const;
+  // The oscillatory roots (Im s > 0), by increasing ω; with dt > 0 refined to the BDF2
+  // structure (a root whose Newton iteration does not converge is left out).
   std::vector<RomRoot> roots(double speed) const;
 };
 
