@@ -546,7 +546,8 @@ void print_table(const nlohmann::json& j, const ResidualModel& m) {
 // flow, `steps` steps of each method with a fixed number of inner W-cycles, so the two differ
 // only by the work outside the cycles (moving grid: new grid, metrics, swept volumes and coarse
 // levels every step; transpiration: the wall arrays) and, for transpiration2, by the Taylor term
-// of its wall condition, evaluated inside every fine-level ghost fill.
+// of its wall condition (once per step for the ghost cells, docs/theory.md (T.14), and at every
+// evaluation of the loads).
 nlohmann::json time_unsteady_methods(int steps, int inner) {
   const CaseConfig c = load_case(std::string(STILLGRID_SOURCE_DIR) + "/cases/naca0012_ct5");
   const Grid grid = make_case_grid(c);

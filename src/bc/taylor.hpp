@@ -23,17 +23,17 @@ inline Vec3 directional_weights(Vec3 e0, Vec3 e1, Vec3 e2, Vec3 d) {
   return {dot(d, cross(e1, e2)) / det, dot(e0, cross(d, e2)) / det, dot(e0, cross(e1, d)) / det};
 }
 
-// The primitive variables the wall needs carried along d: velocity and pressure.
+// The variables the wall carries along d: the velocity, and the mass flux ρq whose divergence
+// along the wall gives the velocity's derivative off it (T.12).
 struct WallPrimitive {
   Vec3 q{};
-  real p = 0;
+  Vec3 m{};
 };
-inline WallPrimitive wall_primitive(const State& w, const Gas& g) {
-  const Primitive s = to_primitive(w, g);
-  return {s.q, s.p};
+inline WallPrimitive wall_primitive(const State& w) {
+  return {(1 / w.density()) * w.momentum(), w.momentum()};
 }
 inline WallPrimitive operator-(const WallPrimitive& a, const WallPrimitive& b) {
-  return {a.q - b.q, a.p - b.p};
+  return {a.q - b.q, a.m - b.m};
 }
 
 // Limited difference of one grid direction from the forward and backward differences Δ± over the
@@ -42,7 +42,8 @@ inline WallPrimitive operator-(const WallPrimitive& a, const WallPrimitive& b) {
 inline WallPrimitive limited_difference(const WallPrimitive& fwd, real hf, const WallPrimitive& bwd,
                                         real hb, real h) {
   auto lim = [&](real a, real b) { return h * minmod(a / hf, b / hb); };
-  return {{lim(fwd.q.x, bwd.q.x), lim(fwd.q.y, bwd.q.y), lim(fwd.q.z, bwd.q.z)}, lim(fwd.p, bwd.p)};
+  auto vec = [&](Vec3 a, Vec3 b) { return Vec3{lim(a.x, b.x), lim(a.y, b.y), lim(a.z, b.z)}; };
+  return {vec(fwd.q, bwd.q), vec(fwd.m, bwd.m)};
 }
 
 // The ghost's wall velocity for the condition at the displaced wall,

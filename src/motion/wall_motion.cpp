@@ -104,6 +104,7 @@ WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
   w.vbn.resize(base.patches.size());
   w.centre.resize(base.patches.size());
   w.disp.resize(base.patches.size());
+  w.mean_centre.resize(base.patches.size());
   for (std::size_t p = 0; p < base.patches.size(); ++p) {
     const BoundaryPatch& bp = base.patches[p];
     if (bp.type != BcType::Wall) continue;
@@ -145,6 +146,7 @@ WallArrays transpiration_wall(const Grid& base, const SurfaceMotion& m) {
         }
         w.centre[p].push_back(xc);
         w.disp[p].push_back(xc - x0c - dte);
+        w.mean_centre[p].push_back(x0c);
         const Vec3 S = face_area(moved, d, {0, 0, 0});
         w.area[p].push_back(S);
         w.vbn[p].push_back(dot(vel, (sign / norm(S)) * S));

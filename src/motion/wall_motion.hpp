@@ -25,6 +25,7 @@ struct WallArrays {
   std::vector<std::vector<real>> vbn;     // q_b · n (n the inward unit normal of S')
   std::vector<std::vector<Vec3>> centre;  // displaced face centres (loads and moments)
   std::vector<std::vector<Vec3>> disp;    // second-order wall: face-centre displacement d − d_TE
+  std::vector<std::vector<Vec3>> mean_centre;  // second-order wall: face centres of the mean wall
 };
 
 // Transpiration data at time t for every Wall patch: S' from the displaced face nodes (the same

@@ -10,13 +10,14 @@ namespace sg {
 
 namespace {
 
-// Calls f(S, p, centre, patch) for every wall face: S the face area vector into the fluid (the
-// grid face, or on a transpiration wall the displaced normal on the mean face area,
-// docs/theory.md §7), p the first interior cell's pressure (with the second-order wall carried to
-// the displaced wall, §7b), from its state (the loads need no
-// fill_ghosts before them, and a state just restored from a checkpoint gives the same loads).
+// Calls f(dF, S, p, centre, patch) for every wall face: dF the load on the body, S the face area
+// vector into the fluid (the grid face, or on a transpiration wall the displaced normal on the
+// mean face area, docs/theory.md §7), p the first interior cell's pressure, from its state (the
+// loads need no fill_ghosts before them, and a state just restored from a checkpoint gives the
+// same loads). dF = −(p − p∞) S, or on the second-order wall the momentum balance (T.11, §7b).
 template <class F>
-void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
+void each_wall_face(const Level& lv, const FlowParams& fp, F&& f) {
+  const Gas& gas = fp.gas;
   for (const auto& bf : lv.boundaries) {
     if (bf.type != BcType::Wall) continue;
     const FlowBlock& b = lv.blocks[bf.view.block];
@@ -25,16 +26,26 @@ void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
     for (int m = 0; m < v.nm; ++m)
       for (int l = 0; l < v.nl; ++l) {
         const int fi = l + v.nl * m;
-        Vec3 S = bf.normal.empty() ? v.sign * b.geo.face(d, v.face(l, m))
-                                   : norm(b.geo.face(d, v.face(l, m))) * bf.normal[fi];
-        real p = pressure(b.W.at(v.interior(l, m, 1)), gas);
+        const Vec3 S0 = v.sign * b.geo.face(d, v.face(l, m));
+        const Vec3 S = bf.normal.empty() ? S0 : norm(S0) * bf.normal[fi];
+        const State& w = b.W.at(v.interior(l, m, 1));
+        const real p = pressure(w, gas);
+        Vec3 dF = -(p - fp.inf.p) * S;
         if (!bf.disp.empty()) {
-          // Second-order transpiration: the pressure at the displaced wall, p(P0) + d·∇p, on
-          // the displaced face, |S'| n' (T.11).
-          p += wall_taylor(b, v, l, m, bf.disp[fi], gas).p;
-          S = bf.displaced_area[fi] * bf.normal[fi];
+          // Second-order transpiration (T.11): the momentum balance of the layer between the
+          // mean and the displaced wall, on the mean face. qf is the face velocity of the
+          // ghost (T.10); the mass flux through the mean face relative to the wall,
+          // ρ (qf − q_b)·S0, drops q_b·(S0 − |S0| n′), which is O(|d|²).
+          const Vec3 n = bf.normal[fi];
+          const real vb =
+              bc::displaced_wall_vbn(bf.vbn[fi], n, wall_taylor(b, v, l, m, bf.disp[fi]));
+          const Vec3 q1 = (1 / w.density()) * w.momentum();
+          const Vec3 qf = q1 - (dot(q1, n) - vb) * n;
+          const real flux =
+              w.density() * (norm(S0) * (vb - bf.vbn[fi]) + dot(qf, S0 - norm(S0) * n));
+          dF = -(p - fp.inf.p) * S0 - flux * qf;
         }
-        f(S, p, bf.centre[fi], bf.name);
+        f(dF, S, p, bf.centre[fi], bf.name);
       }
   }
 }
@@ -43,8 +54,7 @@ void each_wall_face(const Level& lv, const Gas& gas, F&& f) {
 
 Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceValues& ref) {
   Forces f;
-  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3 x, const std::string&) {
-    const Vec3 dF = -(p - fp.inf.p) * S;
+  each_wall_face(lv, fp, [&](Vec3 dF, Vec3, real, Vec3 x, const std::string&) {
     f.force += dF;
     f.moment += cross(x - ref.moment_point, dF);
   });
@@ -62,8 +72,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
                                      const std::vector<std::vector<Vec3>>& phi) {
   std::vector<real> Q(phi.size(), 0.0);
   std::size_t f = 0;
-  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3, const std::string&) {
-    const Vec3 dF = -(p - fp.inf.p) * S;
+  each_wall_face(lv, fp, [&](Vec3 dF, Vec3, real, Vec3, const std::string&) {
     for (std::size_t i = 0; i < phi.size(); ++i) Q[i] += dot(dF, phi[i][f]);
     ++f;
   });
@@ -74,15 +83,15 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
 
 std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp) {
   std::vector<WallFaceLoad> loads;
-  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3, const std::string&) {
-    loads.push_back({-(p - fp.inf.p) * S, norm(S)});
+  each_wall_face(lv, fp, [&](Vec3 dF, Vec3 S, real, Vec3, const std::string&) {
+    loads.push_back({dF, norm(S)});
   });
   return loads;
 }
 
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   std::vector<SurfacePoint> pts;
-  each_wall_face(lv, fp.gas, [&](Vec3 S, real p, Vec3 x, const std::string& name) {
+  each_wall_face(lv, fp, [&](Vec3, Vec3 S, real p, Vec3 x, const std::string& name) {
     pts.push_back({x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf), name});
   });
   return pts;

@@ -44,10 +44,9 @@ struct BoundaryFaces {
   std::vector<Vec3> normal;
   std::vector<real> vbn;
   // The second-order transpiration wall (fine level only, solver/wall_taylor.hpp): the
-  // displacement d of each face centre and the displaced face area |S'| (loads); empty for the
-  // first-order condition.
-  std::vector<Vec3> disp;
-  std::vector<real> displaced_area;
+  // displacement d of each face centre, and (d·∇)q frozen for the ghost cells (empty: taken
+  // from the current state); empty for the first-order condition.
+  std::vector<Vec3> disp, frozen_dq;
 };
 
 // Ghost cells of block a filled from interior cells of block b: dst[a] ← src[b]. dir_map maps a's

@@ -76,7 +76,9 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
           real vb = moving ? bf.vbn[f] : 0.0;
           // Second-order transpiration: the condition holds at the displaced wall (T.10).
           if (taylor)
-            vb = bc::displaced_wall_vbn(vb, n, wall_taylor(b, v, l, m, bf.disp[f], fp.gas).q);
+            vb = bc::displaced_wall_vbn(
+                vb, n,
+                bf.frozen_dq.empty() ? wall_taylor(b, v, l, m, bf.disp[f]) : bf.frozen_dq[f]);
           for (int g = 1; g <= NG; ++g)
             b.W.set(v.ghost(l, m, g), bc::mirror_ghost(b.W.at(v.interior(l, m, g)), n, vb));
         });

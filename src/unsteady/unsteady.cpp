@@ -65,7 +65,8 @@ void UnsteadySolver::move_wall(real t, bool bdf2) {
   if (up_.method != WallMethod::MovingGrid) {
     const WallArrays w = transpiration_wall(base_, wall_at(t));
     mg_.set_wall_motion(w.area, w.vbn, w.centre);
-    if (up_.method == WallMethod::Transpiration2) set_wall_displacement(mg_.fine(), w.disp, w.area);
+    if (up_.method == WallMethod::Transpiration2)
+      set_wall_displacement(mg_.fine(), w.disp, w.mean_centre);
     return;
   }
   // Moving grid: metrics at t_{n+1}, face volume rates from the swept volumes,
@@ -151,6 +152,7 @@ StepRecord UnsteadySolver::step() {
   rec.alpha_deg = up_.alpha_mean_deg + motion_.pitch(t) * 180 / std::numbers::pi;
   rec.plunge = motion_.plunge(t);
   if (bdf2) extrapolate_start();
+  if (up_.method == WallMethod::Transpiration2) freeze_wall_taylor(mg_.fine());  // T.14
   real first = 0;
   Forces prev;
   for (int it = 1; it <= up_.inner_cycles; ++it) {

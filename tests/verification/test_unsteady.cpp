@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "../support/cgrid.hpp"
 #include "../support/grids.hpp"
@@ -126,20 +128,28 @@ TEST(Transpiration, UniformFlowThroughPlungingWall) {
 
 namespace {
 
-// Steady C_L with the wall w (none: the grid's own wall), first or second order (§7, §7b).
-real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w,
-               bool second_order = false) {
+// Steady loads (moments about the quarter chord) with the wall w (none: the grid's own wall),
+// first or second order (§7, §7b).
+Forces steady_forces(const Grid& g, const FlowParams& fp, const WallArrays* w,
+                     bool second_order = false) {
   RkParams rk;
   Multigrid mg(g, "c", fp, rk, {3, 2});
   if (w) mg.set_wall_motion(w->area, w->vbn, w->centre);
-  if (w && second_order) set_wall_displacement(mg.fine(), w->disp, w->area);
+  if (w && second_order) set_wall_displacement(mg.fine(), w->disp, w->mean_centre);
   SteadyParams sp;
   sp.max_cycles = 400;
   sp.residual_drop = 10;
+  ReferenceValues ref;
+  ref.moment_point = {0.25, 0, 0};
   const SteadyResult r = run_steady(
-      mg.fine(), fp, ReferenceValues{}, sp, [&] { return mg.cycle(); }, nullptr);
+      mg.fine(), fp, ref, sp, [&] { return mg.cycle(); }, nullptr);
   EXPECT_GT(r.drop, 8);
-  return r.history.back().forces.CL;
+  return r.history.back().forces;
+}
+
+real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w,
+               bool second_order = false) {
+  return steady_forces(g, fp, w, second_order).CL;
 }
 
 }  // namespace
@@ -299,38 +309,53 @@ TEST(Loads, GeneralisedForcesOfRigidFieldsAreForceAndMoment) {
   EXPECT_GT(std::abs(f.force.y), 1e-3);
 }
 
-TEST(Transpiration2, RotationErrorBelowFirstOrderWall) {
-  // The rotation study of RotationAgainstExactRotation with the second-order wall (T.10, T.11):
-  // (d·∇)q in the condition and d·∇p in the loads, d taken relative to the trailing edge. Measured
-  // on this grid (docs/validation.md §2): the C_L error falls from about 5 % of the lift
-  // increment to under 2 % for NACA 0012, but it stays first order in Δα (the observed order is
-  // printed), and for NACA 0004 it is worse than the first-order wall's (−2.4 % at 0.5°, not
-  // asserted here): what is left is not O(Δα²). These bounds guard the 0012 reduction; with the
-  // Taylor term of the condition removed by hand the error is −3.5 % and they fail.
-  gridgen::CGridSpec spec = small_cgrid();
-  spec.airfoil = "0012";
-  const Grid base = gridgen::make_airfoil_cgrid(spec);
-  FlowParams fp;
-  fp.inf = freestream(0.5, 1.0, 0, fp.gas);
-  const real cl0 = steady_cl(base, fp, nullptr);
-  std::vector<real> e1, e2;
-  for (real deg : {0.5, 1.0}) {
-    PrescribedMotion m;
-    m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0 (to round-off)
-    m.pitch_amp = deg * std::numbers::pi / 180;
-    const WallArrays w = transpiration_wall(base, m, 1.0);
-    FlowParams turned = fp;
-    turned.inf = freestream(0.5, 1.0 + deg, 0, fp.gas);
-    const real exact = steady_cl(base, turned, nullptr);
-    e1.push_back((steady_cl(base, fp, &w) - exact) / (exact - cl0));
-    e2.push_back((steady_cl(base, fp, &w, true) - exact) / (exact - cl0));
-    std::printf("NACA 0012, %.1f deg: relative C_L error %.5f first order, %.5f second order\n",
-                deg, e1.back(), e2.back());
-  }
-  std::printf("observed order in the rotation: %.2f first order, %.2f second order\n",
-              1 + std::log2(e1[1] / e1[0]), 1 + std::log2(e2[1] / e2[0]));
-  for (int k = 0; k < 2; ++k) {
-    EXPECT_LT(std::abs(e2[k]), 0.025);
-    EXPECT_LT(std::abs(e2[k]), 0.45 * std::abs(e1[k]));
-  }
+TEST(Transpiration2, RotationErrorIsSecondOrder) {
+  // The rotation study of RotationAgainstExactRotation with the second-order wall (T.10–T.13):
+  // (d·∇)q in the condition, the momentum balance of the displaced layer in the loads, d relative
+  // to the trailing edge. The C_L error, first order for the first-order wall (observed order
+  // 1.10), becomes second order for NACA 0012: 1 + log2(e(1°)/e(0.5°)) is held to
+  // kWallOrder ± kWallOrderBand (2.03 measured, docs/validation.md §2b), and at 0.25° the error is
+  // under a third of the first-order wall's (0.6 % against 4.7 %). Its coefficient is large: the
+  // nose moves by cΔα relative to the trailing edge, the nose radius of the 0012 is 0.016 c, and at
+  // 1° the error is back to the first-order wall's. NACA 0004 (nose radius 0.0018 c) is printed,
+  // not asserted: it is outside the range where the expansion holds at every Δα of the study.
+  // With the Taylor term removed from the condition and the loads (wall_taylor returning zero)
+  // the observed order is 1.10 and the bounds fail.
+  constexpr real kWallOrder = 2, kWallOrderBand = 0.35;
+  auto study = [](const std::string& airfoil, std::vector<real> degs) {
+    gridgen::CGridSpec spec = small_cgrid();
+    spec.airfoil = airfoil;
+    const Grid base = gridgen::make_airfoil_cgrid(spec);
+    FlowParams fp;
+    fp.inf = freestream(0.5, 1.0, 0, fp.gas);
+    const Forces f0 = steady_forces(base, fp, nullptr);
+    std::vector<std::pair<real, real>> e;  // (first order, second order) relative C_L errors
+    for (real deg : degs) {
+      PrescribedMotion m;
+      m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0 (to round-off)
+      m.pitch_amp = deg * std::numbers::pi / 180;
+      const WallArrays w = transpiration_wall(base, m, 1.0);
+      FlowParams turned = fp;
+      turned.inf = freestream(0.5, 1.0 + deg, 0, fp.gas);
+      const Forces ex = steady_forces(base, turned, nullptr), f1 = steady_forces(base, fp, &w),
+                   f2 = steady_forces(base, fp, &w, true);
+      e.emplace_back((f1.CL - ex.CL) / (ex.CL - f0.CL), (f2.CL - ex.CL) / (ex.CL - f0.CL));
+      std::printf(
+          "NACA %s, %.2f deg: relative C_L error %+.5f first order, %+.5f second order; "
+          "C_M increment %+.3e, relative C_M error %+.3f first order, %+.3f second order\n",
+          airfoil.c_str(), deg, e.back().first, e.back().second, ex.CM - f0.CM,
+          (f1.CM - ex.CM) / (ex.CM - f0.CM), (f2.CM - ex.CM) / (ex.CM - f0.CM));
+    }
+    return e;
+  };
+  const auto thick = study("0012", {0.25, 0.5, 1.0, 2.0});
+  const auto thin = study("0004", {0.5, 1.0});
+  const real order = 1 + std::log2(thick[2].second / thick[1].second);
+  std::printf(
+      "observed order in the rotation, 0.5-1 deg: 0012 %.2f first order, %.2f second "
+      "order; 0004 %.2f first order, %.2f second order\n",
+      1 + std::log2(thick[2].first / thick[1].first), order,
+      1 + std::log2(thin[1].first / thin[0].first), 1 + std::log2(thin[1].second / thin[0].second));
+  EXPECT_NEAR(order, kWallOrder, kWallOrderBand);
+  EXPECT_LT(std::abs(thick[0].second), 0.3 * std::abs(thick[0].first));
 }
