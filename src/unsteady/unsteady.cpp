@@ -110,6 +110,7 @@ StepRecord UnsteadySolver::step() {
   rec.alpha_deg = up_.alpha_mean_deg + motion_.pitch(t) * 180 / std::numbers::pi;
   rec.plunge = motion_.plunge(t);
   if (bdf2) extrapolate_start();
+  wall_->begin_iterations(mg_);
   real first = 0;
   Forces prev;
   for (int it = 1; it <= up_.inner_cycles; ++it) {

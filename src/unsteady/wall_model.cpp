@@ -100,7 +100,13 @@ class TranspirationWall final : public WallModel {
   void move(Multigrid& mg, real, real, const SurfaceMotion& wall, bool) override {
     const WallArrays w = transpiration_wall(base_, wall);
     mg.set_wall_motion(w.area, w.vbn, w.centre);
-    if (second_order_) set_wall_displacement(mg.fine(), w.disp, w.area);
+    if (second_order_) set_wall_displacement(mg.fine(), w.disp, w.mean_centre);
+  }
+
+  // The second-order term is evaluated once per physical step, from the extrapolated start of
+  // the inner iterations (T.14, docs/theory.md §7b).
+  void begin_iterations(Multigrid& mg) override {
+    if (second_order_) freeze_wall_taylor(mg.fine());
   }
 
   const Grid& grid() const override { return base_; }

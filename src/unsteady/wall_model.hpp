@@ -37,6 +37,8 @@ class WallModel {
   // The wall at the new time level t = t_{n+1} (step dt; BDF2 unless the first step). With a
   // coupled structure it is called again after every inner cycle, always from the state at t_n.
   virtual void move(Multigrid& mg, real t, real dt, const SurfaceMotion& wall, bool bdf2) = 0;
+  // Before the inner iterations of a step, once the state they start from is set.
+  virtual void begin_iterations(Multigrid&) {}
   // The step is accepted: the wall at t_{n+1} becomes the one at t_n.
   virtual void accept() {}
   // The grid the flow is solved on: the moved grid at the last level set, or the fixed grid.
