@@ -111,6 +111,10 @@ StepRecord UnsteadySolver::step() {
   rec.plunge = motion_.plunge(t);
   if (bdf2) extrapolate_start();
   wall_->begin_iterations(mg_);
+  // The extrapolated start carries the error the last step left, amplified by up to
+  // |2 − z⁻¹| ≤ 3: settled forces end the iterations only once the residual has dropped by at
+  // least that factor, else errors the loads do not see (the far field) grow from step to step.
+  const real min_drop = bdf2 ? std::log10(3.0) : 0.0;
   real first = 0;
   Forces prev;
   for (int it = 1; it <= up_.inner_cycles; ++it) {
@@ -126,7 +130,8 @@ StepRecord UnsteadySolver::step() {
       structure_settled = structure_->update(mg_.fine(), fp_) < up_.structure_tol;
       wall_->move(mg_, t, dt_, wall_at(t), bdf2);
     }
-    const bool forces_settled = it > 2 && std::abs(rec.forces.CL - prev.CL) < up_.force_tol &&
+    const bool forces_settled = it > 2 && rec.inner_drop >= min_drop &&
+                                std::abs(rec.forces.CL - prev.CL) < up_.force_tol &&
                                 std::abs(rec.forces.CM - prev.CM) < up_.force_tol;
     prev = rec.forces;
     if ((rec.inner_drop >= up_.inner_drop || forces_settled) && structure_settled) break;

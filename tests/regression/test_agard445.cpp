@@ -78,12 +78,14 @@ void expect_stored(const std::vector<real>& xi, const real (&stored)[4], const c
 // tip closed within the semispan, CFL 5); stored again after 87bb81f (2026-12-17, the inner
 // iterations started from 2 W^n − W^(n−1), which moves the loosely converged steps' modes 2–4 by
 // up to 0.2 %) together with f6c782a (the symmetry-plane nodes of the moving grid): the two
-// methods agree on xi_1 to 0.11 %. Built-in plate modes (aeroelastic.modes = "plate": a 40 x 40
-// MITC4 plate of the AGARD 445.6 planform, docs/structure.md), transpiration, stored at the same
-// point: a coupled regression that does not rest on the reference modes. One test, so that the
-// steady start is computed once (ctest runs each test in its own process).
+// methods agree on xi_1 to 0.11 %. The transpiration row stored again (2026-12-17) when settled
+// forces stopped ending the inner iterations of an extrapolated start before the residual had
+// dropped by log10 3 (modes 2–4 moved by up to 0.14 %). Built-in plate modes (aeroelastic.modes =
+// "plate": a 40 x 40 MITC4 plate of the AGARD 445.6 planform, docs/structure.md), transpiration,
+// stored at the same point: a coupled regression that does not rest on the reference modes. One
+// test, so that the steady start is computed once (ctest runs each test in its own process).
 TEST(Agard445, ThreeCoupledStepsOfBothMethodsAndThePlateModes) {
-  const real tr[4] = {4.6410978241e-05, -4.4929993305e-07, -1.9503494069e-07, 4.0678668063e-08};
+  const real tr[4] = {4.6411095475e-05, -4.4945771606e-07, -1.9500522451e-07, 4.0734175962e-08};
   const real mg[4] = {4.6461677160e-05, -5.6581249448e-07, -1.6013058741e-07, 4.5648692389e-08};
   const real plate[4] = {4.6376498704e-05, 4.3404928358e-07, -1.4108503453e-07, 4.1493410742e-08};
   expect_stored(three_steps(WallMethod::Transpiration, start().c), tr, "transpiration");
