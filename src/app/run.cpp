@@ -384,7 +384,9 @@ int run_case(const RunOptions& o) {
         "{} thread(s)\n",
         c.name, grid.blocks.size(), grid.cell_count(), c.flow.mach, c.flow.alpha_deg, mg.levels(),
         par::threads());
-  const GridQuality quality = grid_quality(grid);
+  std::vector<const BlockGeometry*> geometry;
+  for (const auto& b : mg.fine().blocks) geometry.push_back(&b.geo);
+  const GridQuality quality = grid_quality(grid, geometry);
   if (!o.quiet)
     fmt::print(
         "stillgrid: grid quality — aspect ratio {:.4g}, skew {:.3g} deg, volume ratio {:.3g}, "

@@ -19,11 +19,21 @@ std::string cell_name(const Block& b, int i, int j, int k) {
 }  // namespace
 
 GridQuality grid_quality(const Grid& g) {
+  std::vector<BlockGeometry> geos;
+  std::vector<const BlockGeometry*> ptr;
+  for (const Block& b : g.blocks) geos.push_back(compute_geometry(b, "grid quality"));
+  for (const auto& geo : geos) ptr.push_back(&geo);
+  return grid_quality(g, ptr);
+}
+
+GridQuality grid_quality(const Grid& g, const std::vector<const BlockGeometry*>& geos) {
+  SG_ASSERT(geos.size() == g.blocks.size());
   GridQuality q;
   q.min_volume.value = std::numeric_limits<real>::infinity();
   q.max_aspect_ratio.value = q.max_volume_ratio.value = 1;
-  for (const Block& b : g.blocks) {
-    const BlockGeometry geo = compute_geometry(b, "grid quality");
+  for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
+    const Block& b = g.blocks[ib];
+    const BlockGeometry& geo = *geos[ib];
     const Layout& L = geo.lay;
     std::array<bool, 3> dirs{};
     for (int d = 0; d < 3; ++d) dirs[d] = b.cells[d] > 1;

@@ -9,7 +9,10 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
 #include "mesh/grid.hpp"
+#include "mesh/metrics.hpp"
 
 namespace sg {
 
@@ -21,6 +24,9 @@ struct GridQuality {
   Worst max_aspect_ratio, max_skew_deg, max_volume_ratio, min_volume;
 };
 
+// geo[b]: block b's geometry as the solver has it (its volumes are used, not computed again).
+GridQuality grid_quality(const Grid& g, const std::vector<const BlockGeometry*>& geo);
+// The same for a grid without its geometry at hand (computed block by block).
 GridQuality grid_quality(const Grid& g);
 
 }  // namespace sg
