@@ -35,6 +35,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
 find_library(CGNS_LIBRARY cgns REQUIRED)
 find_package(GTest REQUIRED)
+# Distributed runs (docs/cluster.md): built with MPI when it is installed (`make`'s dependency step
+# installs Open MPI); without it the build is the same solver on one rank.
+option(STILLGRID_MPI "Build with MPI when it is found" ON)
+if(STILLGRID_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 find_package(benchmark REQUIRED)
 
 add_compile_options(-Wall -Wextra)
@@ -72,6 +78,12 @@ function(sg_layer name)
 endfunction()
 
 sg_layer(sg_core DIRS core par DEPS fmt::fmt OpenMP::OpenMP_CXX)
+if(MPI_CXX_FOUND)
+  # Only par/comm.cpp names MPI.
+  target_link_libraries(sg_core PUBLIC MPI::MPI_CXX)
+  set_source_files_properties(src/par/comm.cpp PROPERTIES COMPILE_DEFINITIONS STILLGRID_MPI)
+  set(STILLGRID_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+endif()
 target_compile_definitions(sg_core PUBLIC
   STILLGRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   STILLGRID_DATA_DIR="${STILLGRID_DATA_DIR}")

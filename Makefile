@@ -4,7 +4,7 @@ JOBS ?= $(shell nproc)
 PACKAGES = g++ cmake make libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev \
            nlohmann-json3-dev libcgns-dev libhdf5-dev libgtest-dev libbenchmark-dev \
            python3-matplotlib cgns-convert python3-numpy python3-pybind11 pybind11-dev \
-           python3-pytest
+           python3-pytest libopenmpi-dev openmpi-bin
 PYTHON = /usr/bin/python3
 # Hardening builds: `make sanitize` (ASan + UBSan, unit tests) and `make fuzz` (libFuzzer, clang).
 ASAN_BUILD ?= build-asan

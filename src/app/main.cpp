@@ -1,8 +1,13 @@
 // stillgrid command line: run a case, benchmark the kernels.
 #include <fmt/format.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <new>
+#include <thread>
 
 #include "app/bench.hpp"
 #include "app/boundary.hpp"
@@ -11,8 +16,42 @@
 #include "app/run.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "par/comm.hpp"
+
+namespace {
+
+// A distributed run: stdout is the root rank's (one monitor, one summary). stderr stays open on
+// every rank for an error of its own; the rest of a non-root rank's stderr (the notes and the
+// end-of-run lines every rank would print alike) goes to /dev/null.
+int g_error_fd = 2;
+
+void quiet_other_ranks() {
+  if (sg::par::root()) return;
+  g_error_fd = ::dup(2);
+  if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return;
+}
+
+// Prints an error and ends the run with `code`. A rank's error ends every rank (MPI_Abort), so
+// that none waits for it in a collective. An error every rank meets alike (a bad case file) is
+// printed by the root: the others wait a moment for the root's abort first.
+[[noreturn]] void fail(int code, const std::string& message) {
+  if (sg::par::distributed()) {
+    if (!sg::par::root()) std::this_thread::sleep_for(std::chrono::seconds(2));
+    const std::string line = sg::par::root() ? message
+                                             : fmt::format("{} (rank {} of {})", message,
+                                                           sg::par::rank(), sg::par::size());
+    (void)!::write(g_error_fd, line.data(), line.size());
+    sg::par::abort_all(code);
+  }
+  fmt::print(stderr, "{}", message);
+  std::exit(code);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  sg::par::MpiSession mpi(argc, argv);
+  quiet_other_ranks();
   CLI::App app{"stillgrid: time-domain aeroelasticity on a grid that never moves"};
   app.require_subcommand(1);
 
@@ -52,6 +91,10 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) makes a write fail with EFBIG instead of killing the process,
   // so that the writer can report the file and keep the previous one (io/files.hpp).
   std::signal(SIGXFSZ, SIG_IGN);
+  if (sg::par::distributed() && !*run)
+    fail(1,
+         "stillgrid: error: under mpirun only `stillgrid run` is distributed; `flutter`, "
+         "`boundary`, `rom` and `bench` start without mpirun (docs/cluster.md)\n");
   try {
     if (*run) return sg::app::run_case(ro);
     if (*flutter) return sg::app::run_flutter(fo);
@@ -62,17 +105,17 @@ int main(int argc, char** argv) {
       return sg::app::run_bench(bo);
     }
   } catch (const sg::InputError& e) {
-    fmt::print(stderr, "stillgrid: error: {}\n", e.what());
-    return 1;
+    fail(1, fmt::format("stillgrid: error: {}\n", e.what()));
   } catch (const std::bad_alloc&) {
     // Files are written atomically: what was written before (the last checkpoint) is intact.
     const sg::AvailableMemory m = sg::available_memory();
-    fmt::print(stderr,
-               "stillgrid: error: out of memory: an allocation failed (std::bad_alloc) with "
-               "{:.3g} GB available ({}) or a lower ulimit -v; files already written, the last "
-               "checkpoint among them, are kept\n",
-               m.bytes / 1e9, m.source);
-    return 1;
+    fail(1, fmt::format("stillgrid: error: out of memory: an allocation failed (std::bad_alloc) "
+                        "with {:.3g} GB available ({}) or a lower ulimit -v; files already "
+                        "written, the last checkpoint among them, are kept\n",
+                        m.bytes / 1e9, m.source));
+  } catch (const std::exception& e) {
+    if (!sg::par::distributed()) throw;
+    fail(70, fmt::format("stillgrid: internal error: {}\n", e.what()));
   }
   return 0;
 }

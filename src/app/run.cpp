@@ -23,6 +23,7 @@
 #include "io/files.hpp"
 #include "io/output.hpp"
 #include "mesh/quality.hpp"
+#include "par/comm.hpp"
 #include "solver/multigrid.hpp"
 #include "structure/identify.hpp"
 
@@ -70,7 +71,9 @@ class StopSignals {
  public:
   // The flag is cleared before the handler is installed.
   StopSignals() : scope_((g_stop_signal = 0, on_stop_signal), SA_RESETHAND) {}
-  static int signal() { return g_stop_signal.load(); }
+  // Collective in a distributed run: a signal that reached one rank stops all of them at the
+  // same cycle.
+  static int signal() { return int(par::max_all(real(g_stop_signal.load()))); }
 
  private:
   SignalScope scope_;
@@ -466,6 +469,15 @@ int run_case(const RunOptions& o) {
       failure = e.what();
       code = 3;
     }
+  }
+  if (par::distributed() && !o.quiet) {
+    // The halo's cost (docs/cluster.md): messages and bytes sent by all ranks in the steady stage.
+    const long m = par::sum_all(par::traffic().messages), b = par::sum_all(par::traffic().bytes);
+    const int n = std::max(1, res.cycles);
+    fmt::print(
+        "halo: {} ranks, {} messages and {:.4g} MB in the steady stage: {:.1f} messages and "
+        "{:.4g} kB per cycle\n",
+        par::size(), m, b / 1e6, double(m) / n, b / 1e3 / n);
   }
   const Forces f = res.history.empty() ? Forces{} : res.history.back().forces;
   nlohmann::json s;

@@ -13,6 +13,8 @@
 #include "io/conditions.hpp"
 #include "io/files.hpp"
 #include "mesh/layout.hpp"
+#include "mesh/split.hpp"
+#include "par/comm.hpp"
 #include "solver/operator.hpp"
 #include "structure/nastran.hpp"
 #include "structure/plate.hpp"
@@ -174,6 +176,26 @@ Grid make_case_grid(const CaseConfig& c, std::string* source) {
     if (g.type == "plot3d") find_connections(grid);
   }
   validate_topology(grid, src);
+  // Sub-blocks for the ranks of a distributed run, cut at multiples of the coarsest multigrid
+  // level's cell, so that every level keeps the cut.
+  const int want = std::max(g.sub_blocks, par::size());
+  if (want > int(grid.blocks.size())) {
+    const std::size_t before = grid.blocks.size();
+    grid = split_into(grid, want, 1 << (c.multigrid.levels - 1));
+    if (int(grid.blocks.size()) < want)
+      input_error(
+          "{}: the grid cannot be cut into {} sub-blocks ({} blocks at most, with every cut at a "
+          "multiple of {} cells for {} multigrid levels); expected grid.sub_blocks and the "
+          "number of ranks at most {}",
+          c.file, want, grid.blocks.size(), 1 << (c.multigrid.levels - 1), c.multigrid.levels,
+          grid.blocks.size());
+    if (g.sub_blocks < par::size() && par::root())
+      fmt::print(stderr,
+                 "stillgrid: note: the grid's {} block(s) cut into {} sub-blocks for {} ranks; "
+                 "set grid.sub_blocks to fix the cut, so that any number of ranks gives the same "
+                 "result\n",
+                 before, grid.blocks.size(), par::size());
+  }
   if (source) *source = src;
   return grid;
 }

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "par/partition.hpp"
 
 namespace sg {
 
@@ -390,8 +391,9 @@ void check_checkpoint(const Checkpoint& ck, const std::string& path, const std::
   auto bad = [&](const char* what, std::size_t ib) {
     input_error("{}: malformed checkpoint ({} of block {} has the wrong size)", path, what, ib + 1);
   };
+  // Sizes from the layout: a distributed run holds the arrays of its own blocks only.
   for (std::size_t ib = 0; ib < nb; ++ib) {
-    const std::size_t size = fine.blocks[ib].W.c[0].size();
+    const auto size = std::size_t(fine.blocks[ib].lay().size);
     for (const auto& a : ck.W[ib].c)
       if (a.size() != size) bad("the solution", ib);
   }
@@ -401,7 +403,7 @@ void check_checkpoint(const Checkpoint& ck, const std::string& path, const std::
     input_error("{}: malformed checkpoint (unsteady state for {} blocks, the grid has {})", path,
                 s.Wn.size(), nb);
   for (std::size_t ib = 0; ib < nb; ++ib) {
-    const std::size_t size = fine.blocks[ib].W.c[0].size();
+    const auto size = std::size_t(fine.blocks[ib].lay().size);
     for (const Field* f : {&s.Wn[ib], &s.Wnm1[ib]})
       for (const auto& a : f->c)
         if (a.size() != size) bad("a time level of the solution", ib);
@@ -433,7 +435,9 @@ Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash,
   Checkpoint k;
   k.settings = settings;
   k.grid_hash = grid_hash;
-  for (const auto& b : mg.fine().blocks) {
+  const Level& f = mg.fine();
+  const int nb = int(f.blocks.size());
+  for (const auto& b : f.blocks) {
     k.cells.push_back(b.lay().n);
     k.W.push_back(b.W);
   }
@@ -442,6 +446,34 @@ Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash,
   if (us) {
     k.unsteady = true;
     k.state = us->save_state();
+  }
+  // A distributed run: the other ranks' blocks to the root, which writes the file, so that its
+  // contents are those of a serial run on the same sub-blocks.
+  if (!f.part.owner.empty()) {
+    UnsteadyState& s = k.state;
+    const bool root = f.part.me == 0;
+    for (int ib = 0; ib < nb; ++ib) {
+      if (f.mine(ib) || !root) continue;
+      const long n = f.blocks[ib].lay().size;
+      k.W[ib].resize(n);
+      if (us) {
+        s.Wn[ib].resize(n);
+        s.Wnm1[ib].resize(n);
+        s.Vn[ib].resize(n);
+        s.Vnm1[ib].resize(n);
+      }
+    }
+    par::gather_to_root(f.part, nb, [&](int ib) {
+      std::vector<std::vector<real>*> a;
+      for (auto& c : k.W[ib].c) a.push_back(&c);
+      if (us) {
+        for (Field* w : {&s.Wn[ib], &s.Wnm1[ib]})
+          for (auto& c : w->c) a.push_back(&c);
+        a.push_back(&s.Vn[ib]);
+        a.push_back(&s.Vnm1[ib]);
+      }
+      return a;
+    });
   }
   return k;
 }

@@ -214,6 +214,7 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
     s.read("span_farfield", g.span_farfield, 10.0, 1e4);
   }
   s.read("file", g.file);
+  s.read("sub_blocks", g.sub_blocks, 0, 1 << 16);
   s.mark("bc");
   if (s.has("bc")) {
     const toml::array* arr = s.table()->get("bc")->as_array();

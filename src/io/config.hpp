@@ -41,6 +41,10 @@ struct GridConfig {
   // grid files
   std::string file;
   std::vector<BcSpec> bc;
+  // Cut into at least this many sub-blocks (mesh/split.hpp): the blocks a distributed run shares
+  // among its ranks. Fixed here, the result is the same bits for any number of ranks; 0: as the
+  // grid comes, cut further only when a run has more ranks than blocks.
+  int sub_blocks = 0;
 };
 
 struct FlowConfig {

@@ -14,10 +14,12 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "par/comm.hpp"
 
 namespace sg {
 
 void write_file_atomic(const std::string& path, const std::string& content) {
+  if (!par::root()) return;  // a distributed run's files are written by its root rank
   const std::string tmp = path + ".tmp";
   // On any failure the temporary goes and `path` stays as it was (a full disk or a file-size
   // limit, ulimit -f: main ignores SIGXFSZ, so the write fails with EFBIG instead).
@@ -89,6 +91,7 @@ AvailableMemory available_memory() {
 
 void prepare_output_dir(const std::string& dir) {
   namespace fs = std::filesystem;
+  if (!par::root()) return;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))

@@ -29,14 +29,31 @@ void write_solution_cgns(const std::string& path, const Grid& g, const Level& fi
                          "Pressure", "Mach",      "CoefPressure"};
   std::vector<CellField> fields(7);
   for (int f = 0; f < 7; ++f) fields[f].name = names[f];
-  for (const auto& b : fine.blocks) {
+  // A distributed run: the root gathers the other ranks' blocks and writes the one file.
+  std::vector<Field> gathered;
+  if (!fine.part.owner.empty()) {
+    const int nb = int(fine.blocks.size());
+    gathered.resize(nb);
+    for (int ib = 0; ib < nb; ++ib)
+      if (!fine.mine(ib) && par::root()) gathered[ib].resize(fine.blocks[ib].lay().size);
+    par::gather_to_root(fine.part, nb, [&](int ib) {
+      Field& w = fine.mine(ib) ? const_cast<Field&>(fine.blocks[ib].W) : gathered[ib];
+      std::vector<std::vector<real>*> a;
+      for (auto& c : w.c) a.push_back(&c);
+      return a;
+    });
+    if (!par::root()) return;
+  }
+  for (std::size_t ib = 0; ib < fine.blocks.size(); ++ib) {
+    const FlowBlock& b = fine.blocks[ib];
+    const Field& W = gathered.empty() || fine.mine(int(ib)) ? b.W : gathered[ib];
     const Layout& L = b.lay();
     std::vector<std::vector<double>> v(7, std::vector<double>(std::size_t(L.n.i) * L.n.j * L.n.k));
     long n = 0;
     for (int k = 0; k < L.n.k; ++k)
       for (int j = 0; j < L.n.j; ++j)
         for (int i = 0; i < L.n.i; ++i, ++n) {
-          const Primitive pr = to_primitive(b.W.at(L.idx(i, j, k)), fp.gas);
+          const Primitive pr = to_primitive(W.at(L.idx(i, j, k)), fp.gas);
           const real c = sound_speed(pr.rho, pr.p, fp.gas);
           const double vals[7] = {pr.rho,
                                   pr.q.x,

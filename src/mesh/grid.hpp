@@ -2,6 +2,7 @@
 // patches and 1-to-1 block connections. Everything is 0-based; node indices run 0..n (n cells).
 // Patches and connections use node point ranges with CGNS semantics (one index fixed on a face).
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ struct Block {
   std::string name;
   Index3 cells;             // number of cells per direction (nodes = cells + 1)
   std::vector<Vec3> nodes;  // (ni+1)(nj+1)(nk+1), i fastest
+  // A sub-block (mesh/split.hpp): the block of the uncut grid it was cut from, and the node of
+  // that block at its (0, 0, 0); parent −1 for a block as the grid came.
+  int parent = -1;
+  Index3 origin{0, 0, 0};
 
   Index3 node_dims() const { return {cells.i + 1, cells.j + 1, cells.k + 1}; }
   std::size_t node_index(int i, int j, int k) const {
@@ -55,6 +60,9 @@ struct Grid {
   std::vector<Block> blocks;
   std::vector<BoundaryPatch> patches;
   std::vector<Connection> connections;
+  // The grid before it was cut into sub-blocks (null if it never was): the deformer moves the
+  // uncut blocks, whose walls and arc lengths a cut would change.
+  std::shared_ptr<const Grid> whole;
 
   long cell_count() const;
 };

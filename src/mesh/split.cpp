@@ -82,6 +82,10 @@ Grid split_block(const Grid& g, int ib, int d, int at) {
   lower.cells = upper.cells = b.cells;
   lower.cells[d] = at;
   upper.cells[d] = n - at;
+  lower.parent = upper.parent = b.parent < 0 ? ib : b.parent;
+  lower.origin = upper.origin = b.origin;
+  upper.origin[d] += at;
+  out.whole = g.whole ? g.whole : std::make_shared<const Grid>(g);
   for (Block* part : {&lower, &upper}) {
     part->nodes.resize(std::size_t(part->cells.i + 1) * (part->cells.j + 1) * (part->cells.k + 1));
     const int off = part == &upper ? at : 0;
@@ -135,29 +139,47 @@ Grid split_block(const Grid& g, int ib, int d, int at) {
   return out;
 }
 
+namespace {
+
+// Cuts the largest block with more than `above` cells that can still be cut, across its longest
+// direction that allows it, at the multiple of `multiple` nearest its middle; false if none can.
+bool cut_largest(Grid& g, long above, int multiple) {
+  int best = -1, best_d = -1, best_at = 0;
+  long best_cells = above;
+  for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
+    const Block& b = g.blocks[ib];
+    if (b.cell_count() <= best_cells) continue;
+    int dir = -1, at = 0;
+    for (int d = 0; d < 3; ++d) {
+      const int n = b.cells[d];
+      const int mid = std::max(1, int(std::lround(real(n) / (2 * multiple)))) * multiple;
+      if (mid < 2 || n - mid < 2 || mid % multiple != 0 || (n - mid) % multiple != 0) continue;
+      if (dir < 0 || n > b.cells[dir]) dir = d, at = mid;
+    }
+    if (dir < 0) continue;
+    best = int(ib), best_d = dir, best_at = at, best_cells = b.cell_count();
+  }
+  if (best < 0) return false;
+  g = split_block(g, best, best_d, best_at);
+  return true;
+}
+
+}  // namespace
+
 Grid split_blocks(const Grid& g, long max_cells, int multiple) {
   SG_ASSERT(max_cells > 0 && multiple > 0);
   Grid out = g;
-  for (;;) {
-    // The largest block that can still be cut, and its longest direction that allows a cut.
-    int best = -1, best_d = -1, best_at = 0;
-    long best_cells = max_cells;
-    for (std::size_t ib = 0; ib < out.blocks.size(); ++ib) {
-      const Block& b = out.blocks[ib];
-      if (b.cell_count() <= best_cells) continue;
-      int dir = -1, at = 0;
-      for (int d = 0; d < 3; ++d) {
-        const int n = b.cells[d];
-        const int mid = std::max(1, int(std::lround(real(n) / (2 * multiple)))) * multiple;
-        if (mid < 2 || n - mid < 2 || mid % multiple != 0 || (n - mid) % multiple != 0) continue;
-        if (dir < 0 || n > b.cells[dir]) dir = d, at = mid;
-      }
-      if (dir < 0) continue;
-      best = int(ib), best_d = dir, best_at = at, best_cells = b.cell_count();
-    }
-    if (best < 0) return out;
-    out = split_block(out, best, best_d, best_at);
+  while (cut_largest(out, max_cells, multiple)) {
   }
+  return out;
+}
+
+Grid split_into(const Grid& g, int count, int multiple) {
+  SG_ASSERT(multiple > 0);
+  Grid out = g;
+  while (int(out.blocks.size()) < count && cut_largest(out, 0, multiple)) {
+  }
+  return out;
 }
 
 }  // namespace sg

@@ -20,4 +20,8 @@ Grid split_block(const Grid& g, int ib, int d, int at);
 // cut further stay as they are.
 Grid split_blocks(const Grid& g, long max_cells, int multiple);
 
+// Cuts the largest block, as split_blocks does, until the grid has `count` blocks or none can
+// be cut (the sub-blocks of a distributed run: grid.sub_blocks).
+Grid split_into(const Grid& g, int count, int multiple);
+
 }  // namespace sg

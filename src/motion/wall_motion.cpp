@@ -84,6 +84,21 @@ void keep_in_symmetry_planes(const Grid& base, int ib, Block& out) {
 }  // namespace
 
 Grid moved_grid(const Grid& base, const SurfaceMotion& m) {
+  if (base.whole) {
+    // Sub-blocks take their nodes from the deformed uncut grid.
+    const Grid whole = moved_grid(*base.whole, m);
+    Grid g = base;
+    for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
+      Block& b = g.blocks[ib];
+      const Block& w = whole.blocks[b.parent < 0 ? ib : std::size_t(b.parent)];
+      const Index3 n = b.node_dims();
+      for (int k = 0; k < n.k; ++k)
+        for (int j = 0; j < n.j; ++j)
+          for (int i = 0; i < n.i; ++i)
+            b.node(i, j, k) = w.node(b.origin.i + i, b.origin.j + j, b.origin.k + k);
+    }
+    return g;
+  }
   Grid g = base;
   for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
     Block& b = g.blocks[ib];

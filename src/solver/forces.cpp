@@ -58,9 +58,20 @@ std::vector<int> wall_patches(const Level& lv) {
   return w;
 }
 
-template <class F>
-void each_wall_face(const Level& lv, const FlowParams& fp, F&& f) {
-  for (int p : wall_patches(lv)) each_face(lv, p, fp, f);
+// Per wall face, in the order of the wall patches: item(dF, S, p, centre) gathered from the
+// ranks that own the patches.
+template <class T, class F>
+std::vector<T> gather_wall_faces(const Level& lv, const FlowParams& fp, F&& item) {
+  const std::vector<int> walls = wall_patches(lv);
+  return par::gather_parts<T>(
+      int(walls.size()), [&](int w) { return lv.patch_owner(walls[w]); },
+      [&](int w) {
+        std::vector<T> out;
+        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3 S, real p, Vec3 x, auto&) {
+          out.push_back(item(dF, S, p, x));
+        });
+        return out;
+      });
 }
 
 struct Load {
@@ -73,7 +84,7 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
   // Per wall patch, then over the patches in order (par/reduce.hpp).
   const std::vector<int> walls = wall_patches(lv);
   const Load load = par::reduce_parts(
-      int(walls.size()), Load{},
+      int(walls.size()), [&](int w) { return lv.patch_owner(walls[w]); }, Load{},
       [&](int w) {
         Load l;
         each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3, real, Vec3 x, auto&) {
@@ -109,7 +120,8 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
     if (p.size() != first.back())
       throw std::logic_error("generalised_forces: φ does not cover the wall");
   return par::reduce_parts(
-      int(walls.size()), std::vector<real>(phi.size(), 0.0),
+      int(walls.size()), [&](int w) { return lv.patch_owner(walls[w]); },
+      std::vector<real>(phi.size(), 0.0),
       [&](int w) {
         std::vector<real> Q(phi.size(), 0.0);
         std::size_t f = first[w];
@@ -125,19 +137,29 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
 }
 
 std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp) {
-  std::vector<WallFaceLoad> loads;
-  each_wall_face(lv, fp, [&](Vec3 dF, Vec3 S, real, Vec3, const std::string&) {
-    loads.push_back({dF, norm(S)});
+  return gather_wall_faces<WallFaceLoad>(lv, fp, [](Vec3 dF, Vec3 S, real, Vec3) {
+    return WallFaceLoad{dF, norm(S)};
   });
-  return loads;
 }
 
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
-  std::vector<SurfacePoint> pts;
-  each_wall_face(lv, fp, [&](Vec3, Vec3 S, real p, Vec3 x, const std::string& name) {
-    pts.push_back({x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf), name});
-  });
-  return pts;
+  struct Point {
+    Vec3 x, normal;
+    real cp;
+  };
+  const std::vector<Point> pts =
+      gather_wall_faces<Point>(lv, fp, [&](Vec3, Vec3 S, real p, Vec3 x) {
+        return Point{x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf)};
+      });
+  // The patch names are every rank's (the boundaries are).
+  std::vector<SurfacePoint> out;
+  out.reserve(pts.size());
+  for (int ip : wall_patches(lv))
+    for (int f = 0; f < lv.boundaries[ip].view.count(); ++f) {
+      const Point& q = pts[out.size()];
+      out.push_back({q.x, q.normal, q.cp, lv.boundaries[ip].name});
+    }
+  return out;
 }
 
 std::vector<Vec3> wall_face_centres(const Level& lv) {

@@ -70,15 +70,17 @@ par::HaloCopy make_copy(const Connection& cn, const std::vector<FlowBlock>& bloc
 
 void set_uniform(Level& lv, const Primitive& s, const Gas& gas) {
   const State w = to_conservative(s, gas);
-  for (auto& b : lv.blocks) {
+  for (auto& b : lv.blocks) {  // the arrays of other ranks' blocks are empty
     for (int c = 0; c < NVAR; ++c) std::fill(b.W.c[c].begin(), b.W.c[c].end(), w.v[c]);
     std::fill(b.p.begin(), b.p.end(), s.p);
   }
 }
 
 Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatch>& patches,
-                 const std::vector<Connection>& conns, const Primitive& init, const Gas& gas) {
+                 const std::vector<Connection>& conns, const Primitive& init, const Gas& gas,
+                 const par::Partition& part) {
   Level lv;
+  lv.part = part;
   lv.patches = patches;
   lv.topology = conns;
   lv.blocks.resize(geos.size());
@@ -87,6 +89,8 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
   for (std::size_t ib = 0; ib < geos.size(); ++ib) {
     FlowBlock& b = lv.blocks[ib];
     b.geo = std::move(geos[ib]);
+    lv.cells += long(b.geo.lay.n.i) * b.geo.lay.n.j * b.geo.lay.n.k;
+    if (!lv.mine(int(ib))) continue;
     const long n = b.geo.lay.size;
     OperatorWork& o = lv.op[ib];
     RkWork& rk = lv.rk[ib];
@@ -97,7 +101,6 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
       o.lam[d].assign(n, 1);
       o.scale[d].assign(n, 1);
     }
-    lv.cells += long(b.geo.lay.n.i) * b.geo.lay.n.j * b.geo.lay.n.k;
   }
   for (const auto& p : patches) {
     const Layout& L = lv.blocks[p.block].lay();
@@ -117,6 +120,7 @@ Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatc
   }
   lv.motion.resize(lv.boundaries.size());
   for (const auto& c : conns) lv.halo.copies.push_back(make_copy(c, lv.blocks));
+  lv.halo.part = part;
   set_uniform(lv, init, gas);
   return lv;
 }
@@ -154,7 +158,10 @@ Level make_fine_level(const Grid& grid, const std::string& source, const Primiti
   std::vector<BlockGeometry> geos;
   for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib)
     geos.push_back(compute_geometry(grid.blocks[ib], source, active_directions(grid, int(ib))));
-  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas);
+  std::vector<long> cells;
+  for (const auto& b : grid.blocks) cells.push_back(b.cell_count());
+  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas,
+                        par::world_partition(cells));
   update_face_centres(lv, grid);
   return lv;
 }

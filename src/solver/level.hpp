@@ -10,6 +10,7 @@
 #include "mesh/grid.hpp"
 #include "mesh/metrics.hpp"
 #include "par/halo.hpp"
+#include "par/partition.hpp"
 #include "solver/field.hpp"
 
 namespace sg {
@@ -97,7 +98,10 @@ struct CoarseTerms {
 // on it. The integrators change the state and their own workspace only; the motion and, for a
 // moving grid, the geometry are set through Multigrid.
 struct Level {
+  // Every block's geometry is held by every rank; the flow arrays, the operator's output and the
+  // workspaces only by the block's owner (part): empty elsewhere.
   std::vector<FlowBlock> blocks;
+  par::Partition part;
   std::vector<BoundaryFaces> boundaries;
   par::Halo halo;                      // the ghost cells copied across block connections
   std::vector<BoundaryPatch> patches;  // topology at this level's resolution
@@ -111,6 +115,11 @@ struct Level {
   // (BDF1) and Q (per block) holding the old time levels; c = 0 and no Q for steady problems.
   real time_coef = 0;
   std::vector<Field> Q;
+
+  bool mine(int ib) const { return part.owns(ib); }
+  // The rank that owns boundary patch p (its block's), for the ordered reductions.
+  int patch_owner(int p) const { return part.owner_of(boundaries[p].view.block); }
+  int block_owner(int ib) const { return part.owner_of(ib); }
 };
 
 // The full residual of cell c of block ib: Rc − Rd, plus the multigrid forcing and the
@@ -126,15 +135,18 @@ inline State full_residual(const Level& lv, int ib, long c) {
   return r;
 }
 
-// Builds a level from block geometries and the topology (node ranges at this level).
+// Builds a level from block geometries and the topology (node ranges at this level), its flow
+// arrays allocated for the blocks `part` gives this rank.
 Level make_level(std::vector<BlockGeometry> geos, const std::vector<BoundaryPatch>& patches,
-                 const std::vector<Connection>& conns, const Primitive& init, const Gas& gas);
+                 const std::vector<Connection>& conns, const Primitive& init, const Gas& gas,
+                 const par::Partition& part);
 
 // A direction is inactive when the block is one cell thick between two symmetry planes (a 2D
 // slab): no flux crosses it and it takes no part in the time step or the dissipation scaling.
 std::array<bool, 3> active_directions(const Grid& grid, int block);
 
-// The fine level of a grid.
+// The fine level of a grid, its blocks shared among the ranks of the run by cells
+// (par::world_partition).
 Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
                       const Gas& gas);
 

@@ -147,10 +147,11 @@ Multigrid::Multigrid(const Grid& grid, const std::string& source, const FlowPara
       c.range_a = halve(c.range_a, coarsened(grid, c.block_a));
       c.range_b = halve(c.range_b, coarsened(grid, c.block_b));
     }
-    lv_.push_back(make_level(std::move(geos), patches, conns, fp.inf, fp.gas));
+    lv_.push_back(make_level(std::move(geos), patches, conns, fp.inf, fp.gas, lv_[0].part));
     Level& c = lv_.back();
     c.coarse.resize(c.blocks.size());
     for (std::size_t ib = 0; ib < c.blocks.size(); ++ib) {
+      if (!c.mine(int(ib))) continue;
       c.coarse[ib].P.resize(c.blocks[ib].lay().size);
       c.coarse[ib].Wstart.resize(c.blocks[ib].lay().size);
     }
@@ -166,8 +167,12 @@ std::size_t Multigrid::memory_bytes() const {
   auto add_field = [&](const Field& f) {
     for (const auto& a : f.c) add(a);
   };
+  // Each block counted once, by its owner, and summed over the ranks: the figure does not
+  // depend on the number of ranks (the geometry every rank holds of other ranks' blocks is not
+  // counted, docs/cluster.md).
   for (const auto& lv : lv_) {
     for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      if (!lv.mine(int(ib))) continue;
       const FlowBlock& b = lv.blocks[ib];
       const OperatorWork& o = lv.op[ib];
       for (const Field* f : {&b.W, &lv.rk[ib].W0, &o.Rc, &o.Rd, &o.R}) add_field(*f);
@@ -185,13 +190,14 @@ std::size_t Multigrid::memory_bytes() const {
     }
     for (const auto& q : lv.Q) add_field(q);
   }
-  return n;
+  return std::size_t(par::sum_all(long(n)));
 }
 
 void Multigrid::restrict_solution(int l) {
   Level& f = lv_[l];
   Level& c = lv_[l + 1];
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    if (!f.mine(int(ib))) continue;
     FlowBlock& fb = f.blocks[ib];
     FlowBlock& cb = c.blocks[ib];
     const Layout& F = fb.lay();
@@ -217,6 +223,7 @@ namespace {
 // Σ over the fine children of each coarse cell of the fine full residual R*.
 void restrict_residual(const Level& f, Level& c) {
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    if (!f.mine(int(ib))) continue;
     const FlowBlock& fb = f.blocks[ib];
     FlowBlock& cb = c.blocks[ib];
     const Layout& F = fb.lay();
@@ -255,6 +262,7 @@ void Multigrid::prolongate(int l, bool correction) {
   // and by zero gradient at boundaries, so the interpolation stencil is complete next to block
   // faces.
   for (std::size_t ib = 0; ib < c.blocks.size(); ++ib) {
+    if (!c.mine(int(ib))) continue;
     const FlowBlock& cb = c.blocks[ib];
     const Field& start = c.coarse[ib].Wstart;
     Field& R = c.op[ib].R;
@@ -268,7 +276,7 @@ void Multigrid::prolongate(int l, bool correction) {
   }
   for (const auto& bf : c.boundaries) {
     const FaceView& v = bf.view;
-    if (!c.blocks[v.block].geo.active[side_dir(v.side)]) continue;
+    if (!c.mine(v.block) || !c.blocks[v.block].geo.active[side_dir(v.side)]) continue;
     Field& R = c.op[v.block].R;
     for (int m = 0; m < v.nm; ++m)
       for (int l2 = 0; l2 < v.nl; ++l2)
@@ -276,6 +284,7 @@ void Multigrid::prolongate(int l, bool correction) {
   }
   par::exchange(c.halo, NVAR, [&](int b, int q) { return c.op[b].R.c[q].data(); });
   for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    if (!f.mine(int(ib))) continue;
     FlowBlock& fb = f.blocks[ib];
     const FlowBlock& cb = c.blocks[ib];
     const Field& cR = c.op[ib].R;
@@ -376,6 +385,7 @@ void Multigrid::set_time_terms(real coef, std::vector<Field>& Q) {
     Level& c = lv_[l + 1];
     c.Q.resize(c.blocks.size());
     for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+      if (!f.mine(int(ib))) continue;
       const Field& fQ = f.Q[ib];
       Field& cQ = c.Q[ib];
       const Layout& F = f.blocks[ib].lay();
@@ -491,6 +501,7 @@ void Multigrid::set_wall_motion(const std::vector<std::vector<Vec3>>& displaced_
 void Multigrid::set_solution(const std::vector<Field>& W) {
   SG_ASSERT(W.size() == lv_[0].blocks.size());
   for (std::size_t ib = 0; ib < W.size(); ++ib) {
+    if (!lv_[0].mine(int(ib))) continue;
     SG_ASSERT(W[ib].c[0].size() == lv_[0].blocks[ib].W.c[0].size());
     lv_[0].blocks[ib].W = W[ib];
   }

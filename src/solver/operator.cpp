@@ -56,6 +56,7 @@ void each_face_cell(const FaceView& v, F&& f) {
 void fill_ghosts(Level& lv, const FlowParams& fp) {
   for (std::size_t ip = 0; ip < lv.boundaries.size(); ++ip) {
     const BoundaryFaces& bf = lv.boundaries[ip];
+    if (!lv.mine(bf.view.block)) continue;
     const BoundaryMotion& mo = lv.motion[ip];
     FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
@@ -99,7 +100,9 @@ void fill_ghosts(Level& lv, const FlowParams& fp) {
     }
   }
   par::exchange(lv.halo, NVAR, [&](int b, int q) { return lv.blocks[b].W.c[q].data(); });
-  for (auto& b : lv.blocks) {
+  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    if (!lv.mine(int(ib))) continue;
+    FlowBlock& b = lv.blocks[ib];
     const long n = b.lay().size;
     const real gm1 = fp.gas.gamma - 1;
     const real *r = b.W.c[0].data(), *mx = b.W.c[1].data(), *my = b.W.c[2].data(),
@@ -166,6 +169,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
   const real gamma = fp.gas.gamma, sigma = fp.diss.sigma;
   const bool two_thirds = sigma == 2.0 / 3;
   for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    if (!lv.mine(int(ib))) continue;
     const FlowBlock& b = lv.blocks[ib];
     OperatorWork& o = lv.op[ib];
     const Layout& L = b.lay();
@@ -227,7 +231,7 @@ void spectral_radii(Level& lv, const FlowParams& fp) {
   // connections.
   for (const auto& bf : lv.boundaries) {
     const FaceView& v = bf.view;
-    if (!lv.blocks[v.block].geo.active[side_dir(v.side)]) continue;
+    if (!lv.mine(v.block) || !lv.blocks[v.block].geo.active[side_dir(v.side)]) continue;
     OperatorWork& o = lv.op[v.block];
     each_face_cell(v, [&](int l, int m) {
       for (int d = 0; d < 3; ++d)
@@ -564,6 +568,7 @@ void sweeps(const FlowBlock& b, const OperatorWork& o, const FlowParams& fp, boo
 
 void residual(Level& lv, const FlowParams& fp, bool dissipation, real beta) {
   for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    if (!lv.mine(int(ib))) continue;
     const FlowBlock& b = lv.blocks[ib];
     OperatorWork& o = lv.op[ib];
     // Rc takes the convective differences. The dissipative ones go straight into Rd when β = 1;

@@ -10,6 +10,7 @@ namespace sg {
 
 void local_time_step(Level& lv, const RkParams& rk) {
   for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    if (!lv.mine(int(ib))) continue;
     const FlowBlock& b = lv.blocks[ib];
     const auto& lam = lv.op[ib].lam;
     real* dt = lv.rk[ib].dt.data();
@@ -98,6 +99,7 @@ void smooth_direction(const Layout& L, const std::array<std::vector<real>, 3>& l
 void smooth_residual(Level& lv, const RkParams& rk) {
   if (!rk.smoothing) return;
   for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+    if (!lv.mine(int(ib))) continue;
     const FlowBlock& b = lv.blocks[ib];
     for (int d = 0; d < 3; ++d)
       if (b.geo.active[d] && b.lay().n[d] > 1)
@@ -107,21 +109,23 @@ void smooth_residual(Level& lv, const RkParams& rk) {
 
 real density_residual_rms(const Level& lv) {
   // Per block, per line of cells, in a fixed order (par/reduce.hpp).
-  const real sum = par::sum_parts<real>(int(lv.blocks.size()), [&](int ib) {
-    const FlowBlock& b = lv.blocks[ib];
-    const Layout& L = b.lay();
-    const int lines = L.n.j * L.n.k;
-    return par::sum_lines<real>(lines, L.interior().count(), [&](int line) {
-      const int j = line % L.n.j, k = line / L.n.j;
-      real s = 0;
-      for (int i = 0; i < L.n.i; ++i) {
-        const long c = L.idx(i, j, k);
-        const real r = full_residual(lv, ib, c)[0] / b.geo.vol[c];
-        s += r * r;
-      }
-      return s;
-    });
-  });
+  const real sum = par::sum_parts<real>(
+      int(lv.blocks.size()), [&](int ib) { return lv.block_owner(ib); },
+      [&](int ib) {
+        const FlowBlock& b = lv.blocks[ib];
+        const Layout& L = b.lay();
+        const int lines = L.n.j * L.n.k;
+        return par::sum_lines<real>(lines, L.interior().count(), [&](int line) {
+          const int j = line % L.n.j, k = line / L.n.j;
+          real s = 0;
+          for (int i = 0; i < L.n.i; ++i) {
+            const long c = L.idx(i, j, k);
+            const real r = full_residual(lv, ib, c)[0] / b.geo.vol[c];
+            s += r * r;
+          }
+          return s;
+        });
+      });
   return std::sqrt(sum / real(lv.cells));
 }
 
@@ -137,6 +141,7 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
       rms = density_residual_rms(lv);
     }
     for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      if (!lv.mine(int(ib))) continue;
       const Layout& L = lv.blocks[ib].lay();
       Field& R = lv.op[ib].R;
       par::for_each(L.interior(), [&](int i, int j, int k) {
@@ -146,6 +151,7 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
     }
     smooth_residual(lv, rk);
     for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
+      if (!lv.mine(int(ib))) continue;
       FlowBlock& b = lv.blocks[ib];
       const RkWork& w = lv.rk[ib];
       const Field& R = lv.op[ib].R;
@@ -167,33 +173,51 @@ real rk_cycle(Level& lv, const FlowParams& fp, const RkParams& rk) {
   return rms;
 }
 
+namespace {
+
+// The first non-physical cell of a block (storage order) and how many there are.
+struct BadCells {
+  long bad = 0, cells = 0, block = 0;
+  Index3 at{};
+  Vec3 x{};
+  real rho = 0, p = 0;
+};
+
+}  // namespace
+
 void check_state(const Level& lv, const Gas& gas) {
   // One NaN spreads along every smoothing line and through the transfers within a cycle, so the
   // first bad cell in storage order need not be where the breakdown began: the count says so.
-  for (std::size_t ib = 0; ib < lv.blocks.size(); ++ib) {
-    const FlowBlock& b = lv.blocks[ib];
-    const Layout& L = b.lay();
-    long bad = 0, first = -1;
-    for (int k = 0; k < L.n.k; ++k)
-      for (int j = 0; j < L.n.j; ++j)
-        for (int i = 0; i < L.n.i; ++i) {
-          const long c = L.idx(i, j, k);
-          const State w = b.W.at(c);
-          const real rho = w.density(), p = pressure(w, gas);
-          if (std::isfinite(rho) && std::isfinite(p) && rho > 0 && p > 0) continue;
-          if (bad++ == 0) first = c;
-        }
-    if (bad == 0) continue;
-    const Index3 ci = L.cell(first);
-    const State w = b.W.at(first);
-    const Vec3 x = b.geo.centre[b.interior_index(ci.i, ci.j, ci.k)];
-    const long cells = long(L.n.i) * L.n.j * L.n.k;
-    throw DivergenceError(fmt::format(
-        "solution diverged: block {} cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) has density "
-        "{:.4g} and pressure {:.4g} ({} of the block's {} cells are non-physical{})",
-        ib + 1, ci.i, ci.j, ci.k, x.x, x.y, x.z, w.density(), pressure(w, gas), bad, cells,
-        bad > 1 ? "; this is the first in storage order, not necessarily where it began" : ""));
-  }
+  // Every rank reports its blocks, and every rank throws for the first bad block in index order,
+  // so that the run stops everywhere with the message a serial run gives.
+  const std::vector<BadCells> found = par::gather_parts<BadCells>(
+      int(lv.blocks.size()), [&](int ib) { return lv.block_owner(ib); },
+      [&](int ib) -> std::vector<BadCells> {
+        const FlowBlock& b = lv.blocks[ib];
+        const Layout& L = b.lay();
+        long bad = 0, first = -1;
+        for (int k = 0; k < L.n.k; ++k)
+          for (int j = 0; j < L.n.j; ++j)
+            for (int i = 0; i < L.n.i; ++i) {
+              const long c = L.idx(i, j, k);
+              const State w = b.W.at(c);
+              const real rho = w.density(), p = pressure(w, gas);
+              if (std::isfinite(rho) && std::isfinite(p) && rho > 0 && p > 0) continue;
+              if (bad++ == 0) first = c;
+            }
+        if (bad == 0) return {};
+        const Index3 ci = L.cell(first);
+        const State w = b.W.at(first);
+        return {{bad, long(L.n.i) * L.n.j * L.n.k, ib, ci,
+                 b.geo.centre[b.interior_index(ci.i, ci.j, ci.k)], w.density(), pressure(w, gas)}};
+      });
+  if (found.empty()) return;
+  const BadCells& f = found.front();
+  throw DivergenceError(fmt::format(
+      "solution diverged: block {} cell ({}, {}, {}) at ({:.4g}, {:.4g}, {:.4g}) has density "
+      "{:.4g} and pressure {:.4g} ({} of the block's {} cells are non-physical{})",
+      f.block + 1, f.at.i, f.at.j, f.at.k, f.x.x, f.x.y, f.x.z, f.rho, f.p, f.bad, f.cells,
+      f.bad > 1 ? "; this is the first in storage order, not necessarily where it began" : ""));
 }
 
 }  // namespace sg

@@ -92,8 +92,8 @@ void set_wall_displacement(Level& lv, const std::vector<std::vector<Vec3>>& disp
 void freeze_wall_taylor(Level& lv) {
   for (std::size_t p = 0; p < lv.boundaries.size(); ++p) {
     BoundaryMotion& mo = lv.motion[p];
-    if (mo.disp.empty()) continue;
     const FaceView& v = lv.boundaries[p].view;
+    if (mo.disp.empty() || !lv.mine(v.block)) continue;
     const FlowBlock& b = lv.blocks[v.block];
     mo.frozen_dq.resize(mo.disp.size());
     for (int m = 0; m < v.nm; ++m)

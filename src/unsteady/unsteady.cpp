@@ -38,9 +38,11 @@ UnsteadySolver::UnsteadySolver(Multigrid& mg, const Grid& base, const FlowParams
 void UnsteadySolver::start() {
   dt_ = up_.dt > 0 ? up_.dt : 2 * std::numbers::pi / motion_.omega / up_.steps_per_period;
   wall_->start(mg_, wall_at(0));
-  for (const auto& b : mg_.fine().blocks) {
-    Wn_.push_back(b.W);
-    Vn_.push_back(b.geo.vol);
+  // Another rank's block: its arrays stay empty here.
+  const Level& f = mg_.fine();
+  for (std::size_t ib = 0; ib < f.blocks.size(); ++ib) {
+    Wn_.push_back(f.blocks[ib].W);
+    Vn_.push_back(f.mine(int(ib)) ? f.blocks[ib].geo.vol : std::vector<real>{});
   }
   Wnm1_ = Wn_;
   Vnm1_ = Vn_;
@@ -56,6 +58,7 @@ void UnsteadySolver::set_time_source(bool bdf2) {
   const std::size_t nb = mg_.fine().blocks.size();
   Q_.resize(nb);
   for (std::size_t ib = 0; ib < nb; ++ib) {
+    if (!mg_.fine().mine(int(ib))) continue;
     const Layout& L = mg_.fine().blocks[ib].lay();
     Field& Q = Q_[ib];
     if (Q.c[0].empty()) Q.resize(L.size);
@@ -77,6 +80,7 @@ void UnsteadySolver::extrapolate_start() {
   // A cell where the extrapolated state is not physical (ρ or p ≤ 0, a sudden transient) starts
   // from W^n.
   for (std::size_t ib = 0; ib < mg_.fine().blocks.size(); ++ib) {
+    if (!mg_.fine().mine(int(ib))) continue;
     FlowBlock& b = mg_.fine().blocks[ib];
     const Layout& L = b.lay();
     const Field &wn = Wn_[ib], &wm = Wnm1_[ib];
@@ -91,6 +95,7 @@ void UnsteadySolver::extrapolate_start() {
 void UnsteadySolver::shift_history() {
   wall_->accept();
   for (std::size_t ib = 0; ib < mg_.fine().blocks.size(); ++ib) {
+    if (!mg_.fine().mine(int(ib))) continue;
     std::swap(Wnm1_[ib], Wn_[ib]);
     std::swap(Vnm1_[ib], Vn_[ib]);
     Wn_[ib] = mg_.fine().blocks[ib].W;
@@ -237,17 +242,23 @@ void UnsteadySolver::restore_state(const UnsteadyState& s) {
   if (structure_) structure_->restore(s.structure);
   const std::size_t nb = mg_.fine().blocks.size();
   SG_ASSERT(s.Wn.size() == nb && s.Wnm1.size() == nb && s.Vn.size() == nb && s.Vnm1.size() == nb);
-  for (std::size_t ib = 0; ib < nb; ++ib) {
-    const std::size_t size = mg_.fine().blocks[ib].W.c[0].size();
-    for (int q = 0; q < NVAR; ++q)
-      SG_ASSERT(s.Wn[ib].c[q].size() == size && s.Wnm1[ib].c[q].size() == size);
-    SG_ASSERT(s.Vn[ib].size() == size && s.Vnm1[ib].size() == size);
-  }
   n_ = s.step;
   Wn_ = s.Wn;
   Wnm1_ = s.Wnm1;
   Vn_ = s.Vn;
   Vnm1_ = s.Vnm1;
+  for (std::size_t ib = 0; ib < nb; ++ib) {
+    if (!mg_.fine().mine(int(ib))) {  // another rank's block (the state read from a file has all)
+      Wn_[ib] = Wnm1_[ib] = Field{};
+      Vn_[ib].clear();
+      Vnm1_[ib].clear();
+      continue;
+    }
+    const std::size_t size = mg_.fine().blocks[ib].W.c[0].size();
+    for (int q = 0; q < NVAR; ++q)
+      SG_ASSERT(s.Wn[ib].c[q].size() == size && s.Wnm1[ib].c[q].size() == size);
+    SG_ASSERT(s.Vn[ib].size() == size && s.Vnm1[ib].size() == size);
+  }
   mg_.set_solution(Wn_);
   res_ = UnsteadyResult{};
   res_.steps = s.steps;

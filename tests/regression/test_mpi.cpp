@@ -1,0 +1,249 @@
+// Distributed runs (mpirun, docs/cluster.md) through the stillgrid executable: on fixed
+// sub-blocks (grid.sub_blocks) a run gives the same history rows and summary numbers on 1, 2, 3
+// and 4 ranks as without mpirun — steady with multigrid, CT5 steps with each wall method, coupled
+// AGARD 445.6 steps —, a run stopped on 4 ranks restarts on 2 and ends with the same bits, and a
+// fault on one rank (bad input, divergence, a killed process) ends every rank with one message
+// and a non-zero status instead of a hang.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "../support/scratch.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSteady = STILLGRID_SOURCE_DIR "/cases/naca0012_steady";
+const std::string kCt5 = STILLGRID_SOURCE_DIR "/cases/naca0012_ct5";
+const std::string kAgard = STILLGRID_SOURCE_DIR "/cases/agard445";
+
+// A small C grid cut into 4 sub-blocks: about a second per run.
+const std::vector<std::string> kSmall = {
+    "grid.ni=64",        "grid.nj=16",        "grid.n_wake=8",       "multigrid.levels=2",
+    "grid.sub_blocks=4", "output.cgns=false", "solver.max_cycles=60"};
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// `[mpirun -np ranks] stillgrid run <case> --set ... -q -o dir` as a child process (ranks 0:
+// no mpirun), one thread per rank, output to log.
+class Child {
+ public:
+  Child(int ranks, const std::string& case_dir, const std::vector<std::string>& sets,
+        const std::vector<std::string>& extra, const std::string& log) {
+    std::vector<std::string> args;
+    if (ranks > 0)
+      args = {STILLGRID_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+              std::to_string(ranks)};
+    args.insert(args.end(), {STILLGRID_EXE, "run", case_dir, "-q"});
+    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      setenv("OMP_NUM_THREADS", "1", 1);
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (!done_ && waitpid(pid_, &status_, WNOHANG) == pid_) done_ = true;
+    return !done_;
+  }
+  // Exit code, or minus the signal that ended it.
+  int wait() {
+    if (!done_) waitpid(pid_, &status_, 0);
+    done_ = true;
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -WTERMSIG(status_);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool done_ = false;
+};
+
+int run(int ranks, const std::string& case_dir, const std::vector<std::string>& sets,
+        const std::vector<std::string>& extra, const std::string& log) {
+  return Child(ranks, case_dir, sets, extra, log).wait();
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// A CSV without its wall-clock `seconds` column.
+std::vector<std::string> rows(const std::string& p) {
+  std::istringstream in(slurp(p));
+  std::vector<std::string> out;
+  int skip = -1;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cols;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
+    if (out.empty())
+      for (std::size_t k = 0; k < cols.size(); ++k)
+        if (cols[k] == "seconds") skip = int(k);
+    std::string r;
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      if (int(k) != skip) r += cols[k] + ",";
+    out.push_back(r);
+  }
+  return out;
+}
+
+nlohmann::json summary(const std::string& dir) {
+  nlohmann::json j = nlohmann::json::parse(slurp(dir + "/summary.json"));
+  for (const char* k : {"wall_seconds", "unsteady_wall_seconds", "seconds_per_period"}) j.erase(k);
+  return j;
+}
+
+void expect_same_results(const std::string& ref, const std::string& dir,
+                         const std::vector<std::string>& files) {
+  EXPECT_EQ(summary(ref).dump(1), summary(dir).dump(1)) << dir;
+  for (const auto& f : files) {
+    const auto a = rows(ref + "/" + f), b = rows(dir + "/" + f);
+    EXPECT_GT(a.size(), 2u) << f;
+    ASSERT_EQ(a.size(), b.size()) << dir << "/" << f;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_EQ(a[k], b[k]) << dir << "/" << f << " row " << k;
+  }
+}
+
+// The ranks of an mpirun: its child processes.
+std::vector<pid_t> children(pid_t parent) {
+  std::vector<pid_t> out;
+  std::ifstream f("/proc/" + std::to_string(parent) + "/task/" + std::to_string(parent) +
+                  "/children");
+  for (pid_t p; f >> p;) out.push_back(p);
+  return out;
+}
+
+class Mpi : public sg::testing::ScratchDirTest {};
+
+}  // namespace
+
+TEST_F(Mpi, SteadyMultigridRunIsTheSameBitsOnOneToFourRanks) {
+  ASSERT_EQ(run(0, kSteady, kSmall, {"-o", path("serial")}, path("serial.log")), 2)
+      << slurp(path("serial.log"));  // 2: stopped at the cycle cap, not converged
+  for (int np : {1, 2, 3, 4}) {
+    const std::string dir = path("np" + std::to_string(np));
+    ASSERT_EQ(run(np, kSteady, kSmall, {"-o", dir}, dir + ".log"), 2) << slurp(dir + ".log");
+    expect_same_results(path("serial"), dir, {"history.csv", "surface.csv"});
+  }
+}
+
+TEST_F(Mpi, Ct5StepsWithEachWallMethodAreTheSameBitsOnTwoAndThreeRanks) {
+  const auto sets =
+      with(kSmall, {"time.periods=1", "time.steps_per_period=6", "solver.max_cycles=200"});
+  for (const char* method : {"moving-grid", "transpiration", "transpiration2"}) {
+    const auto s = with(sets, {std::string("wall.method=") + method});
+    const std::string ref = path(std::string("serial_") + method);
+    ASSERT_EQ(run(0, kCt5, s, {"-o", ref}, ref + ".log"), 0) << slurp(ref + ".log");
+    const int np = std::string(method) == "transpiration" ? 3 : 2;
+    const std::string dir = path(std::string("np_") + method);
+    ASSERT_EQ(run(np, kCt5, s, {"-o", dir}, dir + ".log"), 0) << slurp(dir + ".log");
+    expect_same_results(ref, dir, {"history.csv", "steady_history.csv", "cp_harmonics.csv"});
+  }
+}
+
+TEST_F(Mpi, CoupledAgardStepsAreTheSameBitsOnTwoRanks) {
+  // A coarse wing grid: the steady start and two coupled steps with the modal structure.
+  const std::vector<std::string> sets = {"grid.ni=48",         "grid.nj=12",
+                                         "grid.n_wake=8",      "grid.n_span=8",
+                                         "grid.n_outboard=4",  "grid.sub_blocks=3",
+                                         "multigrid.levels=2", "solver.max_cycles=40",
+                                         "output.cgns=false",  "aeroelastic.duration=0.0045"};
+  for (const char* method : {"transpiration", "moving-grid"}) {
+    const auto s = with(sets, {std::string("wall.method=") + method});
+    const std::string ref = path(std::string("serial_") + method);
+    const int rc = run(0, kAgard, s, {"-o", ref}, ref + ".log");
+    ASSERT_TRUE(rc == 0 || rc == 2) << slurp(ref + ".log");
+    const std::string dir = path(std::string("np2_") + method);
+    ASSERT_EQ(run(2, kAgard, s, {"-o", dir}, dir + ".log"), rc) << slurp(dir + ".log");
+    expect_same_results(ref, dir, {"history.csv", "steady_history.csv"});
+  }
+}
+
+TEST_F(Mpi, RunStoppedOnFourRanksRestartsOnTwoWithTheSameBits) {
+  const auto sets = with(
+      kSmall, {"solver.max_cycles=400", "solver.residual_drop=16", "output.checkpoint_every=5"});
+  ASSERT_EQ(run(0, kSteady, sets, {"-o", path("serial")}, path("serial.log")), 2);
+  const std::string dir = path("np4");
+  Child c(4, kSteady, sets, {"-o", dir}, path("np4.log"));
+  // SIGTERM to mpirun reaches every rank; they stop together at the next cycle's end.
+  while (c.running() && !fs::exists(dir + "/checkpoint.bin"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(c.running()) << "the run ended before it could be stopped:\n"
+                           << slurp(path("np4.log"));
+  kill(c.pid(), SIGTERM);
+  EXPECT_NE(c.wait(), 0);
+  const nlohmann::json stopped = summary(dir);
+  ASSERT_EQ(stopped["stopped"], "SIGTERM") << slurp(path("np4.log"));
+  ASSERT_LT(stopped["cycles"].get<int>(), 400);
+  ASSERT_EQ(run(2, kSteady, sets, {"--restart", dir}, path("restart.log")), 2)
+      << slurp(path("restart.log"));
+  expect_same_results(path("serial"), dir, {"history.csv", "surface.csv"});
+}
+
+TEST_F(Mpi, BadInputEndsEveryRankWithOneMessage) {
+  const std::string log = path("bad.log");
+  EXPECT_EQ(run(3, kSteady, with(kSmall, {"solver.cfl=40"}), {"-o", path("bad")}, log), 1);
+  const std::string text = slurp(log);
+  const std::string msg = "solver.cfl = 40 is out of range";
+  ASSERT_NE(text.find(msg), std::string::npos) << text;
+  EXPECT_EQ(text.find(msg, text.find(msg) + 1), std::string::npos) << "printed twice:\n" << text;
+}
+
+TEST_F(Mpi, DivergenceStopsEveryRankWithTheSerialRunsMessage) {
+  const auto sets = with(kSmall, {"solver.cfl=20", "multigrid.levels=1"});
+  ASSERT_EQ(run(0, kSteady, sets, {"-o", path("serial")}, path("serial.log")), 3);
+  ASSERT_EQ(run(2, kSteady, sets, {"-o", path("np2")}, path("np2.log")), 3)
+      << slurp(path("np2.log"));
+  EXPECT_EQ(summary(path("serial"))["failure"], summary(path("np2"))["failure"]);
+  expect_same_results(path("serial"), path("np2"), {"history.csv"});
+}
+
+TEST_F(Mpi, AKilledRankEndsTheRunInsteadOfHangingIt) {
+  const std::string dir = path("killed");
+  Child c(2, kSteady, with(kSmall, {"solver.max_cycles=100000", "solver.residual_drop=16"}),
+          {"-o", dir}, path("killed.log"));
+  std::vector<pid_t> ranks;
+  for (int n = 0; n < 5000 && c.running() && ranks.size() < 2; ++n) {
+    ranks = children(c.pid());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_EQ(ranks.size(), 2u) << slurp(path("killed.log"));
+  // Into the cycles (the history file appears after the first checkpoint... or soon enough).
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(c.running());
+  kill(ranks.back(), SIGKILL);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (c.running() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (c.running()) {
+    kill(c.pid(), SIGKILL);
+    FAIL() << "mpirun still running 60 s after a rank was killed";
+  }
+  EXPECT_NE(c.wait(), 0);
+}
