@@ -451,18 +451,6 @@ Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash,
   // contents are those of a serial run on the same sub-blocks.
   if (!f.part.owner.empty()) {
     UnsteadyState& s = k.state;
-    const bool root = f.part.me == 0;
-    for (int ib = 0; ib < nb; ++ib) {
-      if (f.mine(ib) || !root) continue;
-      const long n = f.blocks[ib].lay().size;
-      k.W[ib].resize(n);
-      if (us) {
-        s.Wn[ib].resize(n);
-        s.Wnm1[ib].resize(n);
-        s.Vn[ib].resize(n);
-        s.Vnm1[ib].resize(n);
-      }
-    }
     par::gather_to_root(f.part, nb, [&](int ib) {
       std::vector<std::vector<real>*> a;
       for (auto& c : k.W[ib].c) a.push_back(&c);
@@ -471,6 +459,9 @@ Checkpoint make_checkpoint(const std::string& settings, std::uint64_t grid_hash,
           for (auto& c : w->c) a.push_back(&c);
         a.push_back(&s.Vn[ib]);
         a.push_back(&s.Vnm1[ib]);
+        // The moving grid's swept volumes (empty for the transpiration walls).
+        if (!s.dV.empty())
+          for (auto& d : s.dV[ib]) a.push_back(&d);
       }
       return a;
     });

@@ -34,8 +34,6 @@ void write_solution_cgns(const std::string& path, const Grid& g, const Level& fi
   if (!fine.part.owner.empty()) {
     const int nb = int(fine.blocks.size());
     gathered.resize(nb);
-    for (int ib = 0; ib < nb; ++ib)
-      if (!fine.mine(ib) && par::root()) gathered[ib].resize(fine.blocks[ib].lay().size);
     par::gather_to_root(fine.part, nb, [&](int ib) {
       Field& w = fine.mine(ib) ? const_cast<Field&>(fine.blocks[ib].W) : gathered[ib];
       std::vector<std::vector<real>*> a;

@@ -89,6 +89,13 @@ std::array<std::vector<real>, 3> swept_volumes(const Block& b, const Block& to,
   return dv;
 }
 
+BlockGeometry layout_only(const Block& b, std::array<bool, 3> active) {
+  BlockGeometry g;
+  g.lay = Layout(b.cells, active);
+  g.active = active;
+  return g;
+}
+
 BlockGeometry compute_geometry(const Block& b, const std::string& source,
                                std::array<bool, 3> active) {
   BlockGeometry g;

@@ -28,6 +28,8 @@ struct BlockGeometry {
 // InputError naming `source`, the block and the first cell whose volume is not positive.
 BlockGeometry compute_geometry(const Block& b, const std::string& source,
                                std::array<bool, 3> active = {true, true, true});
+// The layout of block b without its metrics: another rank's block in a distributed run.
+BlockGeometry layout_only(const Block& b, std::array<bool, 3> active);
 
 // Area vector of the face normal to d whose lowest node is n0, along +d: ½ (x_c − x_a) × (x_d −
 // x_b).

@@ -34,23 +34,43 @@ inline std::vector<int> assign_blocks(const std::vector<long>& weight, int ranks
 }
 
 // Block arrays to the root rank, for the files it writes: arrays(ib) lists block ib's arrays (a
-// vector of std::vector<real>*); the root's copies of other ranks' blocks must be sized already.
+// vector of std::vector<real>*, as many on every rank); the root's copies of other ranks' blocks
+// are resized to the owners' sizes and filled.
 template <class Arrays>
 void gather_to_root(const Partition& P, int blocks, Arrays&& arrays) {
   if (P.owner.empty()) return;
-  Messages msg;
-  for (int ib = 0; ib < blocks; ++ib) {
-    const int o = P.owner_of(ib);
-    if (o == 0 || (P.me != 0 && P.me != o)) continue;
-    const auto a = arrays(ib);
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      const int tag = int(ib * 32 + k);
-      if (P.me == 0)
-        msg.receive(a[k]->data(), a[k]->size(), o, tag);
-      else
-        msg.send(a[k]->data(), a[k]->size(), 0, tag);
+  auto each = [&](auto&& f) {
+    for (int ib = 0; ib < blocks; ++ib) {
+      const int o = P.owner_of(ib);
+      if (o == 0 || (P.me != 0 && P.me != o)) continue;
+      const auto a = arrays(ib);
+      for (std::size_t k = 0; k < a.size(); ++k) f(o, int(ib * 32 + k), *a[k]);
     }
+  };
+  // The sizes first, then the arrays.
+  std::vector<real> sizes;
+  each([&](int, int, std::vector<real>& a) { sizes.push_back(real(a.size())); });
+  {
+    Messages msg;
+    std::size_t n = 0;
+    each([&](int o, int tag, std::vector<real>&) {
+      if (P.me == 0)
+        msg.receive(&sizes[n++], 1, o, tag);
+      else
+        msg.send(&sizes[n++], 1, 0, tag);
+    });
+    msg.wait();
   }
+  Messages msg;
+  std::size_t n = 0;
+  each([&](int o, int tag, std::vector<real>& a) {
+    if (P.me == 0) {
+      a.resize(std::size_t(sizes[n++]));
+      msg.receive(a.data(), a.size(), o, tag);
+    } else {
+      msg.send(a.data(), a.size(), 0, tag);
+    }
+  });
   msg.wait();
 }
 

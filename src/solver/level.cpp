@@ -155,13 +155,18 @@ void update_face_centres(Level& lv, const Grid& grid) {
 
 Level make_fine_level(const Grid& grid, const std::string& source, const Primitive& init,
                       const Gas& gas) {
-  std::vector<BlockGeometry> geos;
-  for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib)
-    geos.push_back(compute_geometry(grid.blocks[ib], source, active_directions(grid, int(ib))));
   std::vector<long> cells;
   for (const auto& b : grid.blocks) cells.push_back(b.cell_count());
-  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas,
-                        par::world_partition(cells));
+  const par::Partition part = par::world_partition(cells);
+  // The metrics of this rank's blocks; of the others, the layout.
+  std::vector<BlockGeometry> geos;
+  for (std::size_t ib = 0; ib < grid.blocks.size(); ++ib) {
+    const Block& b = grid.blocks[ib];
+    const auto active = active_directions(grid, int(ib));
+    geos.push_back(part.owns(int(ib)) ? compute_geometry(b, source, active)
+                                      : layout_only(b, active));
+  }
+  Level lv = make_level(std::move(geos), grid.patches, grid.connections, init, gas, part);
   update_face_centres(lv, grid);
   return lv;
 }

@@ -76,6 +76,7 @@ BlockGeometry agglomerate(const BlockGeometry& f) {
   }
   c.lay = Layout(n, f.active);
   c.active = f.active;
+  if (f.vol.empty()) return c;  // another rank's block: the layout only
   const Layout& L = c.lay;
   const Layout& F = f.lay;
   for (int d = 0; d < 3; ++d)
@@ -416,7 +417,7 @@ void boundary_motion_from_grid(Level& lv) {
     const FlowBlock& b = lv.blocks[bf.view.block];
     const FaceView& v = bf.view;
     const int d = side_dir(v.side);
-    if (!b.geo.active[d] || b.geo.omega[d].empty()) continue;
+    if (!lv.mine(v.block) || !b.geo.active[d] || b.geo.omega[d].empty()) continue;
     mo.normal.resize(v.count());
     mo.vbn.resize(v.count());
     for (int m = 0; m < v.nm; ++m)

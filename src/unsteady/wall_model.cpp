@@ -75,7 +75,12 @@ class MovingGridWall final : public WallModel {
   void set_geometry(Multigrid& mg, const Grid& g, Finish&& finish) {
     std::vector<BlockGeometry> geos;
     for (std::size_t ib = 0; ib < g.blocks.size(); ++ib) {
-      geos.push_back(compute_geometry(g.blocks[ib], "moved grid", mg.fine().blocks[ib].geo.active));
+      const auto active = mg.fine().blocks[ib].geo.active;
+      if (!mg.fine().mine(int(ib))) {  // another rank's block
+        geos.push_back(layout_only(g.blocks[ib], active));
+        continue;
+      }
+      geos.push_back(compute_geometry(g.blocks[ib], "moved grid", active));
       finish(ib, geos.back());
     }
     mg.set_fine_geometry(std::move(geos), g);
