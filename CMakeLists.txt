@@ -110,7 +110,7 @@ if(pybind11_FOUND)
   pybind11_add_module(stillgrid_python NO_EXTRAS python/_core.cpp)
   set_target_properties(stillgrid_python PROPERTIES OUTPUT_NAME _core
                         LIBRARY_OUTPUT_DIRECTORY ${STILLGRID_PYTHON_DIR})
-  target_link_libraries(stillgrid_python PRIVATE sg_app)
+  target_link_libraries(stillgrid_python PRIVATE sg_driver)
   target_compile_definitions(stillgrid_python PRIVATE STILLGRID_EXE="$<TARGET_FILE:stillgrid>")
   add_dependencies(stillgrid_python stillgrid)
   file(GLOB STILLGRID_PY_SOURCES CONFIGURE_DEPENDS python/stillgrid/*.py)

@@ -1,20 +1,20 @@
 // The Python module's native part (`stillgrid._core`): a thin client of the driver layer
-// (src/driver/session.hpp) and of the command line's run and flutter functions, so that Python
-// and `stillgrid` call the same code. Arrays cross as NumPy arrays in the solver's wall order;
-// sg::InputError arrives as stillgrid.InputError, sg::DivergenceError as
-// stillgrid.DivergenceError, with the same message.
+// (src/driver/: the Session of session.hpp, and the run, flutter, boundary and reduced-order
+// functions the command line calls), so that Python and `stillgrid` call the same code. Arrays
+// cross as NumPy arrays in the solver's wall order; sg::InputError arrives as
+// stillgrid.InputError, sg::DivergenceError as stillgrid.DivergenceError, with the same message.
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "app/boundary.hpp"
-#include "app/flutter.hpp"
-#include "app/rom.hpp"
-#include "app/run.hpp"
-#include "app/sweep.hpp"
 #include "core/error.hpp"
+#include "driver/boundary.hpp"
+#include "driver/flutter.hpp"
+#include "driver/rom.hpp"
+#include "driver/run.hpp"
 #include "driver/session.hpp"
+#include "driver/sweep.hpp"
 #include "io/config.hpp"
 
 namespace py = pybind11;
@@ -90,16 +90,16 @@ PYBIND11_MODULE(_core, m) {
       "run_case",
       [](const std::string& case_path, const std::vector<std::string>& overrides,
          const std::string& output, const std::string& restart, bool quiet) {
-        sg::app::RunOptions o;
+        sg::driver::RunOptions o;
         o.case_path = case_path;
         o.overrides = overrides;
         o.output = output;
         o.restart = restart;
         o.quiet = quiet;
         o.program = STILLGRID_EXE;
-        const int code = sg::app::run_case(o);
-        return py::make_tuple(code,
-                              sg::app::run_output_dir(o, sg::load_case(case_path, overrides).name));
+        const int code = sg::driver::run_case(o);
+        return py::make_tuple(
+            code, sg::driver::run_output_dir(o, sg::load_case(case_path, overrides).name));
       },
       py::arg("case"), py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = "",
       py::arg("restart") = "", py::arg("quiet") = true,
@@ -109,7 +109,7 @@ PYBIND11_MODULE(_core, m) {
       [](const std::string& case_path, const std::optional<std::string>& vf,
          const std::vector<std::string>& overrides, const std::string& output, int jobs,
          bool rerun) {
-        sg::app::FlutterOptions o;
+        sg::driver::FlutterOptions o;
         o.case_path = case_path;
         o.vf = vf;
         o.overrides = overrides;
@@ -118,8 +118,8 @@ PYBIND11_MODULE(_core, m) {
         o.rerun = rerun;
         o.executable = STILLGRID_EXE;  // the children are runs of the executable, not of Python
         o.command = "stillgrid flutter " + case_path;
-        const int code = sg::app::run_flutter(o);
-        return py::make_tuple(code, sg::app::flutter_output_dir(o));
+        const int code = sg::driver::run_flutter(o);
+        return py::make_tuple(code, sg::driver::flutter_output_dir(o));
       },
       py::arg("case"), py::arg("vf"), py::arg("overrides") = std::vector<std::string>{},
       py::arg("output") = "", py::arg("jobs") = 0, py::arg("rerun") = false,
@@ -129,7 +129,7 @@ PYBIND11_MODULE(_core, m) {
       "run_boundary",
       [](const std::string& case_path, const std::string& methods, const std::string& machs,
          const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
-        sg::app::BoundaryOptions o;
+        sg::driver::BoundaryOptions o;
         o.flutter.case_path = case_path;
         o.flutter.overrides = overrides;
         o.flutter.output = output;
@@ -138,7 +138,7 @@ PYBIND11_MODULE(_core, m) {
         o.flutter.command = "stillgrid boundary " + case_path;
         o.methods = methods;
         o.machs = machs;
-        return sg::app::run_boundary(o);
+        return sg::driver::run_boundary(o);
       },
       py::arg("case"), py::arg("methods") = "both", py::arg("machs") = "",
       py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = "",
@@ -149,20 +149,20 @@ PYBIND11_MODULE(_core, m) {
       "run_rom",
       [](const std::string& case_path, const std::string& machs,
          const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
-        sg::app::RomOptions o;
+        sg::driver::RomOptions o;
         o.case_path = case_path;
         o.machs = machs;
         o.overrides = overrides;
         o.output = output;
         o.rerun = rerun;
-        return sg::app::run_rom(o);
+        return sg::driver::run_rom(o);
       },
       py::arg("case"), py::arg("machs") = "", py::arg("overrides") = std::vector<std::string>{},
       py::arg("output") = "", py::arg("rerun") = false,
       "The reduced-order flutter points, as `stillgrid rom` computes them; returns its exit "
       "status.");
   m.attr("executable") = STILLGRID_EXE;
-  m.def("case_stem", &sg::app::case_stem,
+  m.def("case_stem", &sg::driver::case_stem,
         "The name results/<kind>_<name> directories take from a case path.");
 
   py::class_<Session>(m, "Session", "A case as a solver object (src/driver/session.hpp).")

@@ -5,18 +5,16 @@
 #include <new>
 
 #include "app/bench.hpp"
-#include "app/boundary.hpp"
-#include "app/flutter.hpp"
-#include "app/rom.hpp"
-#include "app/run.hpp"
+#include "app/commands.hpp"
 #include "core/error.hpp"
+#include "driver/run.hpp"
 #include "io/files.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"stillgrid: time-domain aeroelasticity on a grid that never moves"};
   app.require_subcommand(1);
 
-  sg::app::RunOptions ro;
+  sg::driver::RunOptions ro;
   auto* run = app.add_subcommand("run", "run a case (a directory with case.toml, or a .toml file)");
   run->add_option("case", ro.case_path, "case directory or file")->required();
   run->add_option("--set", ro.overrides, "override a case key: section.key=value (repeatable)");
@@ -35,11 +33,11 @@ int main(int argc, char** argv) {
   bench->add_flag("--kernels", bo.kernels,
                   "Google Benchmark kernel suite; other arguments go to it");
   bench->allow_extras();
-  sg::app::FlutterOptions fo;
+  sg::driver::FlutterOptions fo;
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
-  sg::app::BoundaryOptions bdo;
+  sg::driver::BoundaryOptions bdo;
   auto* boundary = sg::app::add_boundary_command(app, bdo, argc, argv);
-  sg::app::RomOptions rmo;
+  sg::driver::RomOptions rmo;
   auto* rom = sg::app::add_rom_command(app, rmo);
 
   try {
@@ -53,10 +51,10 @@ int main(int argc, char** argv) {
   // so that the writer can report the file and keep the previous one (io/files.hpp).
   std::signal(SIGXFSZ, SIG_IGN);
   try {
-    if (*run) return sg::app::run_case(ro);
-    if (*flutter) return sg::app::run_flutter(fo);
-    if (*boundary) return sg::app::run_boundary(bdo);
-    if (*rom) return sg::app::run_rom(rmo);
+    if (*run) return sg::driver::run_case(ro);
+    if (*flutter) return sg::driver::run_flutter(fo);
+    if (*boundary) return sg::driver::run_boundary(bdo);
+    if (*rom) return sg::driver::run_rom(rmo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
       return sg::app::run_bench(bo);

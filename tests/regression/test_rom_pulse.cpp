@@ -1,4 +1,4 @@
-// A pulse run of the reduced-order route (app/rom.hpp) as `stillgrid rom` sets it up, on the
+// A pulse run of the reduced-order route (driver/rom.hpp) as `stillgrid rom` sets it up, on the
 // coarse AGARD 445.6 wing grid: while the pulse moves the wall, the dual-time inner iterations
 // must converge the loads (the case's own force tolerance, made for coupled runs, stopped them
 // after 3 cycles at 0.2–0.5 orders of residual drop, and the identified GAF then missed 5 % of the
@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "../support/scratch.hpp"
-#include "app/rom.hpp"
-#include "app/run.hpp"
+#include "driver/rom.hpp"
+#include "driver/run.hpp"
 
 namespace {
 
@@ -22,18 +22,18 @@ using sg::testing::ScratchDirTest;
 class RomPulseRun : public ScratchDirTest {};
 
 TEST_F(RomPulseRun, InnerIterationsConvergeWhileThePulseMovesTheWall) {
-  sg::app::RomOptions o;
+  sg::driver::RomOptions o;
   o.case_path = STILLGRID_SOURCE_DIR "/cases/agard445";
   o.overrides = {"grid.ni=48",    "grid.n_wake=8",         "grid.nj=8",
                  "grid.n_span=4", "grid.n_outboard=4",     "multigrid.levels=2",
                  "solver.cfl=4",  "solver.residual_drop=4"};
   o.duration = 0.036;  // 22 steps: the pulse peaks at step 18 (6σ, σ = 3 steps)
-  sg::app::RunOptions r;
+  sg::driver::RunOptions r;
   r.case_path = o.case_path;
-  r.overrides = sg::app::pulse_run_sets(o, 0.96, 1);
+  r.overrides = sg::driver::pulse_run_sets(o, 0.96, 1);
   r.output = path("pulse");
   r.quiet = true;
-  ASSERT_EQ(sg::app::run_case(r), 0);
+  ASSERT_EQ(sg::driver::run_case(r), 0);
   std::ifstream in(path("pulse") + "/history.csv");
   std::string line;
   std::getline(in, line);

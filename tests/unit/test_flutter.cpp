@@ -3,7 +3,7 @@
 // a stand-in for `stillgrid run` (a shell script that prints step lines and writes summary.json):
 // parallel runs, progress lines, reuse, restart after SIGINT, a diverged and a failed run; and the
 // real executable refusing bad input (a child with an unknown key, a bad --vf).
-#include "app/flutter.hpp"
+#include "driver/flutter.hpp"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@
 
 namespace {
 
-using namespace sg::app;
+using namespace sg::driver;
 using nlohmann::json;
 using sg::testing::error_of;
 namespace fs = std::filesystem;

@@ -1,10 +1,10 @@
-// The automatic flutter search (app/flutter_search.hpp) on synthetic damping curves ζ(V_f) whose
+// The automatic flutter search (driver/flutter_search.hpp) on synthetic damping curves ζ(V_f) whose
 // zeros are known: the search is driven round by round as `stillgrid flutter` drives it, each
 // "run" evaluating the curve. It must find the zero to its tolerance with few runs, take the
 // lowest of several crossings and report the others, say when the identification scatter limits
 // it, approach a diverged unstable side, and refuse to extrapolate when the range has no sign
 // change.
-#include "app/flutter_search.hpp"
+#include "driver/flutter_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 
 namespace {
 
-using namespace sg::app;
+using namespace sg::driver;
 using Curve = std::function<double(double)>;
 
 FlutterRun eval(double vf, const Curve& zeta, double scatter = 0, bool diverge_unstable = false) {

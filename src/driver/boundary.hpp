@@ -1,6 +1,6 @@
 // `stillgrid boundary`: the flutter boundary V_f(M), ω_f/ω_α(M) of an aeroelastic case over every
 // row of its conditions table (aeroelastic.conditions), for one wall method or both. Each
-// (Mach, method) point is an automatic flutter search (app/flutter_search.hpp) in its own sweep
+// (Mach, method) point is an automatic flutter search (driver/flutter_search.hpp) in its own sweep
 // directory, DIR/<method>/M<mach>, two runs at a time on two cores; finished runs and points are
 // reused, so a stopped boundary resumes with the same command. DIR/boundary.csv and
 // DIR/boundary.json (rewritten after every point), with the experiment and the linear theory
@@ -11,15 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "app/flutter.hpp"
+#include "driver/flutter.hpp"
 #include "io/conditions.hpp"
 #include "io/config.hpp"
 
-namespace CLI {
-class App;
-}
-
-namespace sg::app {
+namespace sg::driver {
 
 struct BoundaryOptions {
   FlutterOptions flutter;        // case, output, jobs, overrides, rerun, search options, executable
@@ -27,8 +23,6 @@ struct BoundaryOptions {
   std::string machs;             // a subset of the table's Mach numbers, comma-separated
   std::string linear = "@data/agard445_flutter_sdpm_linear_computed.csv";
 };
-
-CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char** argv);
 
 // What a study over a case's conditions table reads (stillgrid boundary, stillgrid rom): the
 // case, its table, the linear-theory table (`linear`: a path, or empty for none) and the Mach
@@ -71,4 +65,4 @@ double boundary_start(double mach, std::optional<double> measured, std::optional
 // any run was timed.
 std::optional<double> boundary_eta(const std::vector<BoundaryPoint>& points, int parallel);
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -13,13 +13,9 @@
 #include <string_view>
 #include <vector>
 
-namespace CLI {
-class App;
-}
+namespace sg::driver {
 
-namespace sg::app {
-
-// The automatic search (app/flutter_search.hpp): start, range, tolerance, runs per round, limit.
+// The automatic search (driver/flutter_search.hpp): start, range, tolerance, runs per round, limit.
 struct SearchOptions {
   double start = 0.3;  // the first V_f (flutter: 0 = the case's aeroelastic.vf)
   double lo = 0.1;     // the range searched
@@ -43,17 +39,13 @@ struct FlutterOptions {
   std::string command;                 // the command line as typed, for the resume hint
 };
 
-// Adds the `flutter` subcommand to `app`, filling `o` (argv: the command line, for the resume
-// hint).
-CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv);
-
 // The sweep's directory: --output, or results/flutter_<case directory's or file's name>.
 std::string flutter_output_dir(const FlutterOptions& o);
 
-// Runs the sweep, or without a --vf list the search (app/flutter_search.hpp). Returns 0 when every
-// run gave a result (ok, not converged or diverged), 2 when some failed otherwise (the summary
-// holds the others), 128 + the signal on SIGINT / SIGTERM; bad input (the --vf list, a child that
-// exits with 1) throws InputError.
+// Runs the sweep, or without a --vf list the search (driver/flutter_search.hpp). Returns 0 when
+// every run gave a result (ok, not converged or diverged), 2 when some failed otherwise (the
+// summary holds the others), 128 + the signal on SIGINT / SIGTERM; bad input (the --vf list, a
+// child that exits with 1) throws InputError.
 int run_flutter(const FlutterOptions& o);
 
 // ---- pure logic --------------------------------------------------------------------------------
@@ -134,4 +126,4 @@ std::optional<std::pair<int, int>> parse_step_line(std::string_view line);
 // "stillgrid: error: " (without that prefix), else the last non-empty line.
 std::string child_error_line(const std::string& stderr_text);
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -9,11 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace CLI {
-class App;
-}
-
-namespace sg::app {
+namespace sg::driver {
 
 struct RomOptions {
   std::string case_path;
@@ -30,11 +26,10 @@ struct RomOptions {
   std::string compare;  // a `stillgrid boundary` directory whose points are put beside
 };
 
-CLI::App* add_rom_command(CLI::App& app, RomOptions& o);
 // The case overrides of a pulse run at Mach number `mach`: the user's, the row, the transpiration
 // wall, the duration and amplitude, the inner-iteration tolerance; with mode > 0 (1-based) the
 // pulsed mode.
 std::vector<std::string> pulse_run_sets(const RomOptions& o, double mach, int mode = 0);
 int run_rom(const RomOptions& o);
 
-}  // namespace sg::app
+}  // namespace sg::driver

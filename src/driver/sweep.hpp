@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "app/flutter.hpp"
-#include "app/flutter_search.hpp"
-#include "app/signals.hpp"
+#include "driver/flutter.hpp"
+#include "driver/flutter_search.hpp"
+#include "driver/signals.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 struct SweepContext {
   std::string case_path, dir, exe, identity, command;
@@ -62,8 +62,6 @@ double case_vf(const std::string& case_path, const std::vector<std::string>& ove
 // Runs scripts/<script> with /usr/bin/python3; a failure is a warning naming `what`.
 void run_plot_script(const std::string& script, const std::vector<std::string>& args,
                      const std::string& what);
-// The search options --start, --range, --tol, --max-runs on a subcommand.
-void add_search_options(CLI::App& f, SearchOptions& s, std::vector<double>& range);
 // o.search with o.range applied.
 SearchOptions search_options(const FlutterOptions& o);
 // A JSON file, null if absent or unreadable.
@@ -74,4 +72,4 @@ std::string case_stem(const std::string& case_path);
 // "1m05s"
 std::string clock_text(double seconds);
 
-}  // namespace sg::app
+}  // namespace sg::driver

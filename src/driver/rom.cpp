@@ -1,8 +1,7 @@
-#include "app/rom.hpp"
+#include "driver/rom.hpp"
 
 #include <fmt/format.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,18 +9,18 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/boundary.hpp"
-#include "app/flutter.hpp"
-#include "app/run.hpp"
-#include "app/sweep.hpp"
 #include "core/error.hpp"
+#include "driver/boundary.hpp"
+#include "driver/flutter.hpp"
+#include "driver/run.hpp"
+#include "driver/sweep.hpp"
 #include "io/case_setup.hpp"
 #include "io/conditions.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
 #include "structure/rom.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 namespace {
 
@@ -56,30 +55,6 @@ std::string cell(const std::optional<double>& v) {
 }
 
 }  // namespace
-
-CLI::App* add_rom_command(CLI::App& app, RomOptions& o) {
-  auto* r = app.add_subcommand(
-      "rom",
-      "reduced-order flutter boundary: pulse runs per mode, identified aerodynamics, root locus");
-  r->add_option("case", o.case_path, "case directory or file (with aeroelastic.conditions)")
-      ->required();
-  r->add_option("--machs", o.machs, "Mach numbers of the table, comma-separated (default: all)");
-  r->add_option("--output,-o", o.output, "output directory (default results/rom_<case>)");
-  r->add_option("--set", o.overrides, "override a case key in every run: section.key=value");
-  r->add_option("--range", o.vf_range, "V_f range of the root locus, low,high (default 0.1,1.0)")
-      ->expected(2)
-      ->delimiter(',');
-  r->add_option("--amplitude", o.amplitude, "peak generalised displacement of the pulses (1e-4)");
-  r->add_option("--duration", o.duration, "seconds simulated per pulse run (0.15)");
-  r->add_option("--lags", o.lags, "lag roots of the rational-function fit (8)");
-  r->add_option("--linear", o.linear, "the linear-theory table shown with the results");
-  r->add_option("--compare", o.compare, "a `stillgrid boundary` directory to put beside");
-  r->add_flag("--continuous", o.continuous,
-              "the modal equations in continuous time (default: BDF2 on the runs' step, as the "
-              "time-domain runs integrate them)");
-  r->add_flag("--rerun", o.rerun, "run the pulse runs again even where finished ones exist");
-  return r;
-}
 
 std::vector<std::string> pulse_run_sets(const RomOptions& o, double mach, int mode) {
   std::vector<std::string> sets = o.overrides;
@@ -293,4 +268,4 @@ int run_rom(const RomOptions& o) {
   return 0;
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

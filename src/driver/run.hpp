@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-namespace sg::app {
+namespace sg::driver {
 
 struct RunOptions {
   std::string case_path;
@@ -22,4 +22,4 @@ int run_case(const RunOptions& o);
 // The directory a run writes: --restart's, else --output, else results/<case name>.
 std::string run_output_dir(const RunOptions& o, const std::string& case_name);
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "app/flutter.hpp"
+#include "driver/flutter.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 struct SearchStep {
   enum class Kind { Run, Done, NoBracket };
@@ -41,4 +41,4 @@ SearchStep next_search_step(const std::vector<FlutterRun>& runs, const SearchOpt
 // The options as given on the command line: InputError naming the option on a bad value.
 void check_search_options(const SearchOptions& o);
 
-}  // namespace sg::app
+}  // namespace sg::driver

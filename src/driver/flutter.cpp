@@ -1,9 +1,9 @@
-#include "app/flutter.hpp"
+#include "driver/flutter.hpp"
 
-#include "app/sweep.hpp"
+#include "driver/sweep.hpp"
 
-#include "app/shell.hpp"
-#include "app/signals.hpp"
+#include "driver/shell.hpp"
+#include "driver/signals.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -13,7 +13,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -35,7 +34,7 @@
 
 extern char** environ;
 
-namespace sg::app {
+namespace sg::driver {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -362,37 +361,6 @@ std::string child_error_line(const std::string& text) {
     if (!trim(line).empty()) last = trim(line);
   }
   return !last_error.empty() ? last_error : last;
-}
-
-// ---- the command line --------------------------------------------------------------------------
-
-void add_search_options(CLI::App& f, SearchOptions& s, std::vector<double>& range) {
-  f.add_option("--start", s.start, "search: the first V_f (default: the case's aeroelastic.vf)");
-  f.add_option("--range", range, "search: the V_f range searched, low,high (default 0.1,1.0)")
-      ->expected(2)
-      ->delimiter(',');
-  f.add_option("--tol", s.tol, "search: relative tolerance on V_f (default 0.005)");
-  f.add_option("--max-runs", s.max_runs, "search: most runs per flutter point (default 16)");
-}
-
-CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char** argv) {
-  auto* f = app.add_subcommand(
-      "flutter", "flutter sweep: one aeroelastic run per speed index V_f, damping zero crossing");
-  f->add_option("case", o.case_path, "case directory or file")->required();
-  f->add_option("--vf", o.vf,
-                "speed indices V_f = U/(b w_a sqrt(mu)), comma-separated (without: the automatic "
-                "search for the zero of the damping)");
-  add_search_options(*f, o.search, o.range);
-  f->add_option("--output,-o", o.output, "sweep directory (default results/flutter_<case>)");
-  f->add_option("--jobs,-j", o.jobs,
-                "parallel runs (default: one per V_f up to the core count, or cores / "
-                "OMP_NUM_THREADS)");
-  f->add_option("--set", o.overrides, "override a case key in every run: section.key=value");
-  f->add_flag("--rerun", o.rerun, "run every V_f again, even where a finished run exists");
-  f->add_option("--executable", o.executable, "the stillgrid executable of the runs")
-      ->group("");  // hidden; tests substitute a stand-in
-  for (int k = 0; k < argc; ++k) o.command += (k ? " " : "") + shell_quote(argv[k]);
-  return f;
 }
 
 // ---- the sweep ---------------------------------------------------------------------------------
@@ -1065,4 +1033,4 @@ int run_flutter(const FlutterOptions& o) {
   return all ? 0 : 2;
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

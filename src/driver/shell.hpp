@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-namespace sg::app {
+namespace sg::driver {
 
 // An argument as the shell reads it back: single-quoted unless it is plain.
 inline std::string shell_quote(const std::string& a) {
@@ -14,4 +14,4 @@ inline std::string shell_quote(const std::string& a) {
   return q + "'";
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -1,4 +1,4 @@
-#include "app/flutter_search.hpp"
+#include "driver/flutter_search.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 namespace {
 
@@ -205,4 +205,4 @@ SearchStep next_search_step(const std::vector<FlutterRun>& all, const SearchOpti
   return s;
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -1,7 +1,7 @@
-#include "app/run.hpp"
+#include "driver/run.hpp"
 
-#include "app/shell.hpp"
-#include "app/signals.hpp"
+#include "driver/shell.hpp"
+#include "driver/signals.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -26,7 +26,7 @@
 #include "solver/multigrid.hpp"
 #include "structure/identify.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 namespace {
 
@@ -548,4 +548,4 @@ int run_case(const RunOptions& o) {
   return code;
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

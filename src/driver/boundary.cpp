@@ -1,20 +1,19 @@
-#include "app/boundary.hpp"
+#include "driver/boundary.hpp"
 
 #include <fmt/format.h>
 
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <map>
 
-#include "app/shell.hpp"
-#include "app/sweep.hpp"
 #include "core/error.hpp"
+#include "driver/shell.hpp"
+#include "driver/sweep.hpp"
 #include "io/conditions.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
 
-namespace sg::app {
+namespace sg::driver {
 
 namespace {
 
@@ -77,27 +76,6 @@ std::optional<double> boundary_eta(const std::vector<BoundaryPoint>& points, int
     left += std::max(0.0, runs_per_point - p.runs) * *s;
   }
   return left / std::max(1, parallel);
-}
-
-CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char** argv) {
-  auto* b = app.add_subcommand(
-      "boundary",
-      "flutter boundary: the automatic flutter search at every Mach number of the case's "
-      "conditions table, one wall method or both");
-  FlutterOptions& f = o.flutter;
-  b->add_option("case", f.case_path, "case directory or file")->required();
-  b->add_option("--methods", o.methods, "transpiration, moving-grid or both (default both)");
-  b->add_option("--machs", o.machs,
-                "Mach numbers of the table to run, comma-separated (default: all)");
-  b->add_option("--output,-o", f.output, "boundary directory (default results/boundary_<case>)");
-  b->add_option("--jobs,-j", f.jobs, "runs in parallel (default: the core count)");
-  b->add_option("--set", f.overrides, "override a case key in every run: section.key=value");
-  b->add_option("--linear", o.linear, "the linear-theory table shown with the results");
-  b->add_flag("--rerun", f.rerun, "run everything again, even where finished runs exist");
-  add_search_options(*b, f.search, f.range);
-  b->add_option("--executable", f.executable, "the stillgrid executable of the runs")->group("");
-  for (int k = 0; k < argc; ++k) f.command += (k ? " " : "") + shell_quote(argv[k]);
-  return b;
 }
 
 ConditionsStudy read_conditions_study(const std::string& case_path,
@@ -271,4 +249,4 @@ int run_boundary(const BoundaryOptions& o) {
   return all ? 0 : 2;
 }
 
-}  // namespace sg::app
+}  // namespace sg::driver

@@ -3,7 +3,7 @@
 #pragma once
 #include <csignal>
 
-namespace sg::app {
+namespace sg::driver {
 
 class SignalScope {
  public:
@@ -29,4 +29,4 @@ class SignalScope {
   Action old_int_{}, old_term_{};
 };
 
-}  // namespace sg::app
+}  // namespace sg::driver
