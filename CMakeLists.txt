@@ -90,10 +90,13 @@ sg_layer(sg_coupling DIRS coupling DEPS sg_unsteady sg_structure)
 sg_layer(sg_io DIRS io DEPS sg_coupling sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
 sg_layer(sg_driver DIRS driver DEPS sg_io)
-sg_layer(sg_app DIRS app DEPS sg_driver CLI11::CLI11 benchmark::benchmark)
+# The measurements of `stillgrid bench`, beside the driver: Google Benchmark stays out of the
+# library that Python binds.
+sg_layer(sg_bench DIRS bench DEPS sg_io benchmark::benchmark)
 # The bench's peak-flop loop: the solver's instruction set, with fused multiply-adds.
-set_source_files_properties(src/app/peak.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/bench/peak.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<BOOL:${STILLGRID_NATIVE}>:-march=native>;-ffp-contract=fast")
+sg_layer(sg_app DIRS app DEPS sg_driver sg_bench CLI11::CLI11)
 
 add_executable(stillgrid src/app/main.cpp)
 target_link_libraries(stillgrid PRIVATE sg_app)

@@ -4,8 +4,8 @@
 #include <csignal>
 #include <new>
 
-#include "app/bench.hpp"
 #include "app/commands.hpp"
+#include "bench/bench.hpp"
 #include "core/error.hpp"
 #include "driver/run.hpp"
 #include "io/files.hpp"
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", ro.quiet, "no monitor output");
   ro.program = argc > 0 ? argv[0] : "stillgrid";
 
-  sg::app::BenchOptions bo;
+  sg::bench::BenchOptions bo;
   auto* bench = app.add_subcommand(
       "bench", "measure bandwidth and the residual, RK-stage and W-cycle cost per cell");
   bench->add_option("--json", bo.json, "also write the figures to this JSON file");
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     if (*rom) return sg::driver::run_rom(rmo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
-      return sg::app::run_bench(bo);
+      return sg::bench::run_bench(bo);
     }
   } catch (const sg::InputError& e) {
     fmt::print(stderr, "stillgrid: error: {}\n", e.what());

@@ -1,4 +1,4 @@
-#include "app/peak.hpp"
+#include "bench/peak.hpp"
 
 #include <omp.h>
 
@@ -6,7 +6,7 @@
 #include <chrono>
 #include <stdexcept>
 
-namespace sg::app {
+namespace sg::bench {
 
 namespace {
 
@@ -58,4 +58,4 @@ PeakFlops peak_flops(int threads, int reps) {
   return {flops / best * 1e-9, kIsa, kLanes};
 }
 
-}  // namespace sg::app
+}  // namespace sg::bench

@@ -4,7 +4,7 @@
 // multiply-adds, so it measures what the cores can do, not what the solver's code does.
 #pragma once
 
-namespace sg::app {
+namespace sg::bench {
 
 struct PeakFlops {
   double gflops = 0;     // 10⁹ flop/s, a fused multiply-add counted as two flops
@@ -16,4 +16,4 @@ struct PeakFlops {
 // x ← a·x + b in registers (enough in flight to cover the latency of the FMA units).
 PeakFlops peak_flops(int threads, int reps);
 
-}  // namespace sg::app
+}  // namespace sg::bench

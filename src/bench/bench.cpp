@@ -1,4 +1,4 @@
-#include "app/bench.hpp"
+#include "bench/bench.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -16,14 +16,14 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "app/peak.hpp"
+#include "bench/peak.hpp"
 #include "core/error.hpp"
 #include "io/case_setup.hpp"
 #include "io/files.hpp"
 #include "io/output.hpp"
 #include "solver/multigrid.hpp"
 
-namespace sg::app {
+namespace sg::bench {
 
 namespace {
 
@@ -768,4 +768,4 @@ int run_bench(const BenchOptions& o) {
   return 0;
 }
 
-}  // namespace sg::app
+}  // namespace sg::bench

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace sg::app {
+namespace sg::bench {
 
 struct BenchOptions {
   std::string json;      // also write the figures to this file ("" = table only)
@@ -18,4 +18,4 @@ struct BenchOptions {
 // Returns the process exit code (0, or 1 when the bench could not run).
 int run_bench(const BenchOptions& o);
 
-}  // namespace sg::app
+}  // namespace sg::bench
