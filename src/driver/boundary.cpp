@@ -7,7 +7,6 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "driver/shell.hpp"
 #include "driver/sweep.hpp"
 #include "io/conditions.hpp"
 #include "io/config.hpp"

@@ -1,10 +1,5 @@
 #include "driver/flutter.hpp"
 
-#include "driver/sweep.hpp"
-
-#include "driver/shell.hpp"
-#include "driver/signals.hpp"
-
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
@@ -29,6 +24,8 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "driver/signals.hpp"
+#include "driver/sweep.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
 
