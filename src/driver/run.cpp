@@ -1,8 +1,5 @@
 #include "driver/run.hpp"
 
-#include "driver/shell.hpp"
-#include "driver/signals.hpp"
-
 #include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
@@ -18,6 +15,8 @@
 
 #include "core/error.hpp"
 #include "driver/session.hpp"
+#include "driver/shell.hpp"
+#include "driver/signals.hpp"
 #include "io/case_setup.hpp"
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
@@ -184,8 +183,7 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
 // a checkpoint. Returns 0, or 128 + the signal that stopped it. An aeroelastic case's modal
 // structure moves the wall (the session's), with the step and the number of steps of its flutter
 // parameters.
-int run_unsteady(driver::Session& session, const std::string& out, bool quiet,
-                 const UnsteadyState* resume,
+int run_unsteady(Session& session, const std::string& out, bool quiet, const UnsteadyState* resume,
                  const std::function<void(const UnsteadySolver&)>& save, nlohmann::json& s) {
   const CaseConfig& c = session.config();
   const FlowParams& fp = session.flow();
@@ -373,7 +371,7 @@ int run_case(const RunOptions& o) {
   prepare_output_dir(out);
   // The grid, the solver and an aeroelastic case's structure (built before a restart touches the
   // directory and before any flow is computed, so that bad modal data stops the run at once).
-  driver::Session session(c);
+  Session session(c);
   const Grid& grid = session.grid();
   const FlowParams& fp = session.flow();
   const ReferenceValues& ref = session.reference();
