@@ -102,10 +102,13 @@ sg_layer(sg_coupling DIRS coupling DEPS sg_unsteady sg_structure)
 sg_layer(sg_io DIRS io DEPS sg_coupling sg_unsteady sg_gridgen sg_gridio tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json)
 sg_layer(sg_driver DIRS driver DEPS sg_io)
-sg_layer(sg_app DIRS app DEPS sg_driver CLI11::CLI11 benchmark::benchmark)
+# The measurements of `stillgrid bench`, beside the driver: Google Benchmark stays out of the
+# library that Python binds.
+sg_layer(sg_bench DIRS bench DEPS sg_io benchmark::benchmark)
 # The bench's peak-flop loop: the solver's instruction set, with fused multiply-adds.
-set_source_files_properties(src/app/peak.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(src/bench/peak.cpp PROPERTIES COMPILE_OPTIONS
   "$<$<BOOL:${STILLGRID_NATIVE}>:-march=native>;-ffp-contract=fast")
+sg_layer(sg_app DIRS app DEPS sg_driver sg_bench CLI11::CLI11)
 
 add_executable(stillgrid src/app/main.cpp)
 target_link_libraries(stillgrid PRIVATE sg_app)
@@ -122,7 +125,7 @@ if(pybind11_FOUND)
   pybind11_add_module(stillgrid_python NO_EXTRAS python/_core.cpp)
   set_target_properties(stillgrid_python PROPERTIES OUTPUT_NAME _core
                         LIBRARY_OUTPUT_DIRECTORY ${STILLGRID_PYTHON_DIR})
-  target_link_libraries(stillgrid_python PRIVATE sg_app)
+  target_link_libraries(stillgrid_python PRIVATE sg_driver)
   target_compile_definitions(stillgrid_python PRIVATE STILLGRID_EXE="$<TARGET_FILE:stillgrid>")
   add_dependencies(stillgrid_python stillgrid)
   file(GLOB STILLGRID_PY_SOURCES CONFIGURE_DEPENDS python/stillgrid/*.py)

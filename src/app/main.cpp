@@ -9,12 +9,10 @@
 #include <new>
 #include <thread>
 
-#include "app/bench.hpp"
-#include "app/boundary.hpp"
-#include "app/flutter.hpp"
-#include "app/rom.hpp"
-#include "app/run.hpp"
+#include "app/commands.hpp"
+#include "bench/bench.hpp"
 #include "core/error.hpp"
+#include "driver/run.hpp"
 #include "io/files.hpp"
 #include "par/comm.hpp"
 
@@ -55,7 +53,7 @@ int main(int argc, char** argv) {
   CLI::App app{"stillgrid: time-domain aeroelasticity on a grid that never moves"};
   app.require_subcommand(1);
 
-  sg::app::RunOptions ro;
+  sg::driver::RunOptions ro;
   auto* run = app.add_subcommand("run", "run a case (a directory with case.toml, or a .toml file)");
   run->add_option("case", ro.case_path, "case directory or file")->required();
   run->add_option("--set", ro.overrides, "override a case key: section.key=value (repeatable)");
@@ -65,7 +63,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", ro.quiet, "no monitor output");
   ro.program = argc > 0 ? argv[0] : "stillgrid";
 
-  sg::app::BenchOptions bo;
+  sg::bench::BenchOptions bo;
   auto* bench = app.add_subcommand(
       "bench", "measure bandwidth and the residual, RK-stage and W-cycle cost per cell");
   bench->add_option("--json", bo.json, "also write the figures to this JSON file");
@@ -74,11 +72,11 @@ int main(int argc, char** argv) {
   bench->add_flag("--kernels", bo.kernels,
                   "Google Benchmark kernel suite; other arguments go to it");
   bench->allow_extras();
-  sg::app::FlutterOptions fo;
+  sg::driver::FlutterOptions fo;
   auto* flutter = sg::app::add_flutter_command(app, fo, argc, argv);
-  sg::app::BoundaryOptions bdo;
+  sg::driver::BoundaryOptions bdo;
   auto* boundary = sg::app::add_boundary_command(app, bdo, argc, argv);
-  sg::app::RomOptions rmo;
+  sg::driver::RomOptions rmo;
   auto* rom = sg::app::add_rom_command(app, rmo);
 
   try {
@@ -96,13 +94,13 @@ int main(int argc, char** argv) {
          "stillgrid: error: under mpirun only `stillgrid run` is distributed; `flutter`, "
          "`boundary`, `rom` and `bench` start without mpirun (docs/cluster.md)\n");
   try {
-    if (*run) return sg::app::run_case(ro);
-    if (*flutter) return sg::app::run_flutter(fo);
-    if (*boundary) return sg::app::run_boundary(bdo);
-    if (*rom) return sg::app::run_rom(rmo);
+    if (*run) return sg::driver::run_case(ro);
+    if (*flutter) return sg::driver::run_flutter(fo);
+    if (*boundary) return sg::driver::run_boundary(bdo);
+    if (*rom) return sg::driver::run_rom(rmo);
     if (*bench) {
       bo.benchmark_args = bench->remaining();
-      return sg::app::run_bench(bo);
+      return sg::bench::run_bench(bo);
     }
   } catch (const sg::InputError& e) {
     fail(1, fmt::format("stillgrid: error: {}\n", e.what()));
