@@ -82,7 +82,6 @@ if(MPI_CXX_FOUND)
   # Only par/comm.cpp names MPI.
   target_link_libraries(sg_core PUBLIC MPI::MPI_CXX)
   set_source_files_properties(src/par/comm.cpp PROPERTIES COMPILE_DEFINITIONS STILLGRID_MPI)
-  set(STILLGRID_MPIEXEC "${MPIEXEC_EXECUTABLE}")
 endif()
 target_compile_definitions(sg_core PUBLIC
   STILLGRID_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/outputs.hpp"
 #include "../support/scratch.hpp"
 
 namespace {
@@ -55,6 +56,9 @@ class Child {
       dup2(fd, 1);
       dup2(fd, 2);
       setenv("OMP_NUM_THREADS", "1", 1);
+      // Containers often forbid the cross-memory attach of Open MPI's shared-memory transport
+      // (ptrace scope); copying through the shared segment works everywhere.
+      setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 0);
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -85,50 +89,10 @@ int run(int ranks, const std::string& case_dir, const std::vector<std::string>& 
   return Child(ranks, case_dir, sets, extra, log).wait();
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// A CSV without its wall-clock `seconds` column.
-std::vector<std::string> rows(const std::string& p) {
-  std::istringstream in(slurp(p));
-  std::vector<std::string> out;
-  int skip = -1;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cols;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
-    if (out.empty())
-      for (std::size_t k = 0; k < cols.size(); ++k)
-        if (cols[k] == "seconds") skip = int(k);
-    std::string r;
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      if (int(k) != skip) r += cols[k] + ",";
-    out.push_back(r);
-  }
-  return out;
-}
-
-nlohmann::json summary(const std::string& dir) {
-  nlohmann::json j = nlohmann::json::parse(slurp(dir + "/summary.json"));
-  for (const char* k : {"wall_seconds", "unsteady_wall_seconds", "seconds_per_period"}) j.erase(k);
-  return j;
-}
-
-void expect_same_results(const std::string& ref, const std::string& dir,
-                         const std::vector<std::string>& files) {
-  EXPECT_EQ(summary(ref).dump(1), summary(dir).dump(1)) << dir;
-  for (const auto& f : files) {
-    const auto a = rows(ref + "/" + f), b = rows(dir + "/" + f);
-    EXPECT_GT(a.size(), 2u) << f;
-    ASSERT_EQ(a.size(), b.size()) << dir << "/" << f;
-    for (std::size_t k = 0; k < a.size(); ++k)
-      ASSERT_EQ(a[k], b[k]) << dir << "/" << f << " row " << k;
-  }
-}
+using sg::testing::csv_rows;
+using sg::testing::expect_same_results;
+using sg::testing::read_text;
+using sg::testing::run_summary;
 
 // The ranks of an mpirun: its child processes.
 std::vector<pid_t> children(pid_t parent) {
@@ -145,10 +109,10 @@ class Mpi : public sg::testing::ScratchDirTest {};
 
 TEST_F(Mpi, SteadyMultigridRunIsTheSameBitsOnOneToFourRanks) {
   ASSERT_EQ(run(0, kSteady, kSmall, {"-o", path("serial")}, path("serial.log")), 2)
-      << slurp(path("serial.log"));  // 2: stopped at the cycle cap, not converged
+      << read_text(path("serial.log"));  // 2: stopped at the cycle cap, not converged
   for (int np : {1, 2, 3, 4}) {
     const std::string dir = path("np" + std::to_string(np));
-    ASSERT_EQ(run(np, kSteady, kSmall, {"-o", dir}, dir + ".log"), 2) << slurp(dir + ".log");
+    ASSERT_EQ(run(np, kSteady, kSmall, {"-o", dir}, dir + ".log"), 2) << read_text(dir + ".log");
     expect_same_results(path("serial"), dir, {"history.csv", "surface.csv"});
   }
 }
@@ -159,10 +123,10 @@ TEST_F(Mpi, Ct5StepsWithEachWallMethodAreTheSameBitsOnTwoAndThreeRanks) {
   for (const char* method : {"moving-grid", "transpiration", "transpiration2"}) {
     const auto s = with(sets, {std::string("wall.method=") + method});
     const std::string ref = path(std::string("serial_") + method);
-    ASSERT_EQ(run(0, kCt5, s, {"-o", ref}, ref + ".log"), 0) << slurp(ref + ".log");
+    ASSERT_EQ(run(0, kCt5, s, {"-o", ref}, ref + ".log"), 0) << read_text(ref + ".log");
     const int np = std::string(method) == "transpiration" ? 3 : 2;
     const std::string dir = path(std::string("np_") + method);
-    ASSERT_EQ(run(np, kCt5, s, {"-o", dir}, dir + ".log"), 0) << slurp(dir + ".log");
+    ASSERT_EQ(run(np, kCt5, s, {"-o", dir}, dir + ".log"), 0) << read_text(dir + ".log");
     expect_same_results(ref, dir, {"history.csv", "steady_history.csv", "cp_harmonics.csv"});
   }
 }
@@ -178,9 +142,9 @@ TEST_F(Mpi, CoupledAgardStepsAreTheSameBitsOnTwoRanks) {
     const auto s = with(sets, {std::string("wall.method=") + method});
     const std::string ref = path(std::string("serial_") + method);
     const int rc = run(0, kAgard, s, {"-o", ref}, ref + ".log");
-    ASSERT_TRUE(rc == 0 || rc == 2) << slurp(ref + ".log");
+    ASSERT_TRUE(rc == 0 || rc == 2) << read_text(ref + ".log");
     const std::string dir = path(std::string("np2_") + method);
-    ASSERT_EQ(run(2, kAgard, s, {"-o", dir}, dir + ".log"), rc) << slurp(dir + ".log");
+    ASSERT_EQ(run(2, kAgard, s, {"-o", dir}, dir + ".log"), rc) << read_text(dir + ".log");
     expect_same_results(ref, dir, {"history.csv", "steady_history.csv"});
   }
 }
@@ -195,21 +159,21 @@ TEST_F(Mpi, RunStoppedOnFourRanksRestartsOnTwoWithTheSameBits) {
   while (c.running() && !fs::exists(dir + "/checkpoint.bin"))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   ASSERT_TRUE(c.running()) << "the run ended before it could be stopped:\n"
-                           << slurp(path("np4.log"));
+                           << read_text(path("np4.log"));
   kill(c.pid(), SIGTERM);
   EXPECT_NE(c.wait(), 0);
-  const nlohmann::json stopped = summary(dir);
-  ASSERT_EQ(stopped["stopped"], "SIGTERM") << slurp(path("np4.log"));
+  const nlohmann::json stopped = run_summary(dir);
+  ASSERT_EQ(stopped["stopped"], "SIGTERM") << read_text(path("np4.log"));
   ASSERT_LT(stopped["cycles"].get<int>(), 400);
   ASSERT_EQ(run(2, kSteady, sets, {"--restart", dir}, path("restart.log")), 2)
-      << slurp(path("restart.log"));
+      << read_text(path("restart.log"));
   expect_same_results(path("serial"), dir, {"history.csv", "surface.csv"});
 }
 
 TEST_F(Mpi, BadInputEndsEveryRankWithOneMessage) {
   const std::string log = path("bad.log");
   EXPECT_EQ(run(3, kSteady, with(kSmall, {"solver.cfl=40"}), {"-o", path("bad")}, log), 1);
-  const std::string text = slurp(log);
+  const std::string text = read_text(log);
   const std::string msg = "solver.cfl = 40 is out of range";
   ASSERT_NE(text.find(msg), std::string::npos) << text;
   EXPECT_EQ(text.find(msg, text.find(msg) + 1), std::string::npos) << "printed twice:\n" << text;
@@ -219,8 +183,8 @@ TEST_F(Mpi, DivergenceStopsEveryRankWithTheSerialRunsMessage) {
   const auto sets = with(kSmall, {"solver.cfl=20", "multigrid.levels=1"});
   ASSERT_EQ(run(0, kSteady, sets, {"-o", path("serial")}, path("serial.log")), 3);
   ASSERT_EQ(run(2, kSteady, sets, {"-o", path("np2")}, path("np2.log")), 3)
-      << slurp(path("np2.log"));
-  EXPECT_EQ(summary(path("serial"))["failure"], summary(path("np2"))["failure"]);
+      << read_text(path("np2.log"));
+  EXPECT_EQ(run_summary(path("serial"))["failure"], run_summary(path("np2"))["failure"]);
   expect_same_results(path("serial"), path("np2"), {"history.csv"});
 }
 
@@ -233,7 +197,7 @@ TEST_F(Mpi, AKilledRankEndsTheRunInsteadOfHangingIt) {
     ranks = children(c.pid());
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  ASSERT_EQ(ranks.size(), 2u) << slurp(path("killed.log"));
+  ASSERT_EQ(ranks.size(), 2u) << read_text(path("killed.log"));
   // Into the cycles (the history file appears after the first checkpoint... or soon enough).
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_TRUE(c.running());

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/outputs.hpp"
 #include "../support/scratch.hpp"
 #include "io/checkpoint.hpp"
 
@@ -94,52 +95,10 @@ int run(const std::string& case_dir, const std::vector<std::string>& sets,
   return Child(case_dir, sets, extra, log).wait();
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// A CSV without its wall-clock `seconds` column (the only column that differs between runs).
-std::vector<std::string> rows(const std::string& p) {
-  std::istringstream in(slurp(p));
-  std::string line;
-  std::vector<std::string> out;
-  int skip = -1;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cols;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cols.push_back(c);
-    if (out.empty())
-      for (std::size_t k = 0; k < cols.size(); ++k)
-        if (cols[k] == "seconds") skip = int(k);
-    std::string r;
-    for (std::size_t k = 0; k < cols.size(); ++k)
-      if (int(k) != skip) r += cols[k] + ",";
-    out.push_back(r);
-  }
-  return out;
-}
-
-// summary.json without the wall-clock figures.
-nlohmann::json summary(const std::string& dir) {
-  nlohmann::json j = nlohmann::json::parse(slurp(dir + "/summary.json"));
-  for (const char* k : {"wall_seconds", "unsteady_wall_seconds", "seconds_per_period"}) j.erase(k);
-  return j;
-}
-
-void expect_same_results(const std::string& ref, const std::string& dir,
-                         const std::vector<std::string>& files) {
-  EXPECT_EQ(summary(ref).dump(1), summary(dir).dump(1));
-  for (const auto& f : files) {
-    const auto a = rows(ref + "/" + f), b = rows(dir + "/" + f);
-    EXPECT_GT(a.size(), 2u) << f;
-    EXPECT_EQ(a.size(), b.size()) << f;
-    for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
-      ASSERT_EQ(a[k], b[k]) << f << " row " << k;
-  }
-}
+using sg::testing::csv_rows;
+using sg::testing::expect_same_results;
+using sg::testing::read_text;
+using sg::testing::run_summary;
 
 // Restarted from the checkpoint of its end, a copy `done` of the finished run `ref` does no
 // more work and writes the same results again (loads from the restored state, not a stale cache).
@@ -149,7 +108,7 @@ void expect_finished_run_restarts_the_same(const std::string& case_dir,
                                            const std::vector<std::string>& files) {
   fs::copy(ref, done);
   ASSERT_EQ(run(case_dir, sets, {"-q", "--restart", done}, done + ".log"), 0)
-      << slurp(done + ".log");
+      << read_text(done + ".log");
   expect_same_results(ref, done, files);
 }
 
@@ -173,9 +132,9 @@ void kill_after(const std::string& case_dir, const std::vector<std::string>& set
     if (!hit) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ASSERT_TRUE(hit) << "the run ended before writing the checkpoint to be killed after:\n"
-                   << slurp(log);
+                   << read_text(log);
   c.signal(SIGKILL);
-  ASSERT_EQ(c.wait(), -SIGKILL) << "the run ended before it was killed:\n" << slurp(log);
+  ASSERT_EQ(c.wait(), -SIGKILL) << "the run ended before it was killed:\n" << read_text(log);
 }
 
 bool steady_cycle_at_least(const sg::Checkpoint& ck, int cycle) {
@@ -192,7 +151,8 @@ class Restart : public sg::testing::ScratchDirTest {};
 TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
   const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
   const std::string ref = path("ref"), dir = path("run");
-  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0)
+      << read_text(path("ref.log"));
   // Checkpoints every 10 cycles of about 450: killed after the one of cycle 200.
   kill_after(
       kSteady, sets, {"-q", "-o", dir}, dir,
@@ -202,7 +162,7 @@ TEST_F(Restart, SteadyKilledAndRestartedIsBitIdentical) {
   EXPECT_GE(ck.steady.cycles, 200);
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
   ASSERT_EQ(run(kSteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
-      << slurp(path("restart.log"));
+      << read_text(path("restart.log"));
   expect_same_results(ref, dir, {"history.csv", "surface.csv"});
   expect_finished_run_restarts_the_same(kSteady, sets, ref, path("done"),
                                         {"history.csv", "surface.csv"});
@@ -213,7 +173,8 @@ TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
   const auto sets = with(kSmall, {"solver.max_cycles=150", "time.steps_per_period=8",
                                   "time.periods=3", "time.inner_cycles=15"});
   const std::string ref = path("ref"), dir = path("run");
-  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0)
+      << read_text(path("ref.log"));
   // Steady checkpoints every 10 cycles of 150, unsteady ones after every step of 24: killed after
   // the steady checkpoint of cycle 70, then after that of physical step 10.
   kill_after(
@@ -228,7 +189,7 @@ TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
   std::printf("  restarting after %s %d\n", ck.unsteady ? "physical step" : "steady cycle",
               ck.unsteady ? ck.state.step : ck.steady.cycles);
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
-      << slurp(path("restart.log"));
+      << read_text(path("restart.log"));
   const std::vector<std::string> files = {"steady_history.csv", "history.csv", "cp_harmonics.csv",
                                           "surface.csv"};
   expect_same_results(ref, dir, files);
@@ -238,23 +199,24 @@ TEST_F(Restart, UnsteadyKilledTwiceAndRestartedIsBitIdentical) {
 TEST_F(Restart, SigtermStopsCleanlyAndTheCommandPrintedResumes) {
   const auto sets = with(kSmall, {"solver.residual_drop=9", "solver.max_cycles=600"});
   const std::string ref = path("ref"), dir = path("run");
-  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  ASSERT_EQ(run(kSteady, sets, {"-q", "-o", ref}, path("ref.log")), 0)
+      << read_text(path("ref.log"));
   {
     Child c(kSteady, sets, {"-q", "-o", dir}, path("stop.log"));
     ASSERT_TRUE(c.wait_for(dir + "/checkpoint.bin"));
     c.signal(SIGTERM);
     EXPECT_EQ(c.wait(), 143);
   }
-  const std::string log = slurp(path("stop.log"));
+  const std::string log = read_text(path("stop.log"));
   std::printf("%s", log.c_str());
   EXPECT_NE(log.find("stillgrid: stopped by SIGTERM after steady cycle "), std::string::npos);
-  const nlohmann::json s = summary(dir);
+  const nlohmann::json s = run_summary(dir);
   EXPECT_EQ(s["converged"], false);
   EXPECT_EQ(s["stopped"], "SIGTERM");
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   EXPECT_EQ(ck.steady.cycles, s["cycles"].get<int>());
   EXPECT_EQ(s["checkpoint"], fmt::format("steady cycle {}", ck.steady.cycles));
-  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.steady.cycles + 1));
+  EXPECT_EQ(csv_rows(dir + "/history.csv").size(), std::size_t(ck.steady.cycles + 1));
   // The resume command, run as printed (through the shell).
   const std::string key = "stillgrid: resume with: ";
   const auto at = log.find(key);
@@ -264,7 +226,7 @@ TEST_F(Restart, SigtermStopsCleanlyAndTheCommandPrintedResumes) {
   setenv("OMP_NUM_THREADS", "1", 1);
   EXPECT_EQ(std::system((cmd + " > " + path("resume.log") + " 2>&1").c_str()), 0)
       << cmd << "\n"
-      << slurp(path("resume.log"));
+      << read_text(path("resume.log"));
   expect_same_results(ref, dir, {"history.csv", "surface.csv"});
 }
 
@@ -273,23 +235,24 @@ TEST_F(Restart, SigintInTheUnsteadyStageStopsAndResumesBitIdentical) {
       with(kSmall, {"solver.max_cycles=150", "time.steps_per_period=8", "time.periods=3",
                     "time.inner_cycles=15", "wall.method=transpiration"});
   const std::string ref = path("ref"), dir = path("run");
-  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  ASSERT_EQ(run(kUnsteady, sets, {"-q", "-o", ref}, path("ref.log")), 0)
+      << read_text(path("ref.log"));
   {
     Child c(kUnsteady, sets, {"-q", "-o", dir}, path("stop.log"));
     ASSERT_TRUE(c.wait_for(dir + "/history.csv"));
     c.signal(SIGINT);
-    EXPECT_EQ(c.wait(), 130) << slurp(path("stop.log"));
+    EXPECT_EQ(c.wait(), 130) << read_text(path("stop.log"));
   }
-  const std::string log = slurp(path("stop.log"));
+  const std::string log = read_text(path("stop.log"));
   std::printf("%s", log.c_str());
   EXPECT_NE(log.find("stillgrid: stopped by SIGINT after physical step "), std::string::npos);
-  EXPECT_EQ(summary(dir)["stopped"], "SIGINT");
+  EXPECT_EQ(run_summary(dir)["stopped"], "SIGINT");
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   ASSERT_TRUE(ck.unsteady);
   EXPECT_LT(ck.state.step, 24);
-  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(ck.state.step + 1));
+  EXPECT_EQ(csv_rows(dir + "/history.csv").size(), std::size_t(ck.state.step + 1));
   ASSERT_EQ(run(kUnsteady, sets, {"-q", "--restart", dir}, path("resume.log")), 0)
-      << slurp(path("resume.log"));
+      << read_text(path("resume.log"));
   expect_same_results(ref, dir,
                       {"steady_history.csv", "history.csv", "cp_harmonics.csv", "surface.csv"});
 }
@@ -300,13 +263,13 @@ TEST_F(Restart, DivergenceStopsWithCode3AndKeepsTheLastGoodCheckpoint) {
   const auto sets =
       with(kSmall, {"solver.cfl=20", "output.checkpoint_every=1", "multigrid.levels=1"});
   EXPECT_EQ(run(kSteady, sets, {"-q", "-o", dir}, path("run.log")), 3);
-  const std::string log = slurp(path("run.log"));
+  const std::string log = read_text(path("run.log"));
   std::printf("%s", log.c_str());
   EXPECT_NE(log.find("stillgrid: solution diverged: block 1 cell ("), std::string::npos);
   EXPECT_NE(log.find(") at ("), std::string::npos);
   EXPECT_NE(log.find("the last good checkpoint, " + dir + "/checkpoint.bin after steady cycle "),
             std::string::npos);
-  const nlohmann::json s = summary(dir);
+  const nlohmann::json s = run_summary(dir);
   EXPECT_EQ(s["converged"], false);
   EXPECT_EQ(s["stopped"], "diverged");
   EXPECT_TRUE(s["failure"].get<std::string>().starts_with("solution diverged: block 1 cell ("));
@@ -316,7 +279,7 @@ TEST_F(Restart, DivergenceStopsWithCode3AndKeepsTheLastGoodCheckpoint) {
   // The checkpoint holds the last cycle before the one that diverged, and its state is sound.
   const auto ck = sg::read_checkpoint(dir + "/checkpoint.bin");
   EXPECT_EQ(ck.steady.cycles, cycles);
-  EXPECT_EQ(rows(dir + "/history.csv").size(), std::size_t(cycles + 1));
+  EXPECT_EQ(csv_rows(dir + "/history.csv").size(), std::size_t(cycles + 1));
   for (const auto& w : ck.W)
     for (const auto& a : w.c)
       for (double v : a) ASSERT_TRUE(std::isfinite(v));
@@ -330,7 +293,7 @@ TEST_F(Restart, BadRestartsAreRefusedWithOneLine) {
   auto refused = [&](const std::vector<std::string>& s, std::vector<std::string> extra) {
     extra.push_back("-q");
     EXPECT_EQ(run(kSteady, s, extra, path("bad.log")), 1);
-    const std::string m = slurp(path("bad.log"));
+    const std::string m = read_text(path("bad.log"));
     std::printf("  %s", m.c_str());
     EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 1) << m;
     return m;
@@ -352,7 +315,7 @@ TEST_F(Restart, BadRestartsAreRefusedWithOneLine) {
   EXPECT_NE(refused(sets, {"--restart", dir, "-o", path("elsewhere")})
                 .find("a restart writes into the directory it continues"),
             std::string::npos);
-  const std::string good = slurp(ck);
+  const std::string good = read_text(ck);
   {
     std::string bad = good;
     bad[bad.size() / 2] ^= 1;
@@ -370,9 +333,9 @@ TEST_F(Restart, BadRestartsAreRefusedWithOneLine) {
                               "output.checkpoint_every=0"}),
                 {"-q", "--restart", dir}, path("more.log")),
             2)
-      << slurp(path("more.log"));
-  EXPECT_EQ(summary(dir)["cycles"], 50);
-  EXPECT_EQ(rows(dir + "/history.csv").size(), 51u);
+      << read_text(path("more.log"));
+  EXPECT_EQ(run_summary(dir)["cycles"], 50);
+  EXPECT_EQ(csv_rows(dir + "/history.csv").size(), 51u);
 }
 
 TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
@@ -392,7 +355,7 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
                                          "aeroelastic.duration=0.03",
                                          "output.checkpoint_every=20"};
   const std::string ref = path("ref"), dir = path("run");
-  ASSERT_EQ(run(agard, sets, {"-q", "-o", ref}, path("ref.log")), 0) << slurp(path("ref.log"));
+  ASSERT_EQ(run(agard, sets, {"-q", "-o", ref}, path("ref.log")), 0) << read_text(path("ref.log"));
   // Killed after the checkpoint of physical step 6 of 18.
   kill_after(
       agard, sets, {"-q", "-o", dir}, dir,
@@ -403,7 +366,7 @@ TEST_F(Restart, AeroelasticKilledInTheCoupledStageIsBitIdentical) {
   std::printf("  restarting after physical step %d\n", ck.state.step);
   EXPECT_GE(ck.state.step, 6);
   ASSERT_EQ(run(agard, sets, {"-q", "--restart", dir}, path("restart.log")), 0)
-      << slurp(path("restart.log"));
+      << read_text(path("restart.log"));
   expect_same_results(ref, dir, {"steady_history.csv", "history.csv"});
   expect_finished_run_restarts_the_same(agard, sets, ref, path("done"),
                                         {"steady_history.csv", "history.csv", "surface.csv"});
@@ -434,7 +397,7 @@ TEST_F(Restart, BadModalDataStopsTheRunBeforeAnyFlowIsComputed) {
     ASSERT_EQ(
         run(agard, {"aeroelastic.modes=" + dir, "aeroelastic.n_modes=1"}, {"-q", "-o", out}, log),
         1);
-    const std::string msg = slurp(log);
+    const std::string msg = read_text(log);
     std::printf("%s", msg.c_str());
     EXPECT_NE(msg.find(expected), std::string::npos) << msg;
     EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
