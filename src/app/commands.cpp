@@ -35,6 +35,8 @@ CLI::App* add_flutter_command(CLI::App& app, FlutterOptions& o, int argc, char**
                 "OMP_NUM_THREADS)");
   f->add_option("--set", o.overrides, "override a case key in every run: section.key=value");
   f->add_flag("--rerun", o.rerun, "run every V_f again, even where a finished run exists");
+  f->add_option("--launcher", o.launcher,
+                "start each run under this command, e.g. \"mpirun -np 4\" (docs/cluster.md)");
   f->add_option("--executable", o.executable, "the stillgrid executable of the runs")
       ->group("");  // hidden; tests substitute a stand-in
   for (int k = 0; k < argc; ++k) o.command += (k ? " " : "") + shell_quote(argv[k]);
@@ -57,6 +59,8 @@ CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char
   b->add_option("--linear", o.linear, "the linear-theory table shown with the results");
   b->add_flag("--rerun", f.rerun, "run everything again, even where finished runs exist");
   add_search_options(*b, f.search, f.range);
+  b->add_option("--launcher", f.launcher,
+                "start each run under this command, e.g. \"mpirun -np 4\" (docs/cluster.md)");
   b->add_option("--executable", f.executable, "the stillgrid executable of the runs")->group("");
   for (int k = 0; k < argc; ++k) f.command += (k ? " " : "") + shell_quote(argv[k]);
   return b;

@@ -591,6 +591,29 @@ SweepContext make_sweep_context(const std::string& case_path, const std::string&
   FlutterOptions id = o;
   id.overrides = overrides;
   c.identity = run_identity(id, c.exe);
+  if (!o.launcher.empty()) {
+    // The launcher execs the executable by name in another process: the real path, not
+    // /proc/self/exe; the launcher itself from PATH. Its runs are not those of another launcher
+    // (a rank count without grid.sub_blocks changes the bits).
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    c.exe = fs::canonical(c.exe, ec).string();
+    std::istringstream words(o.launcher);
+    for (std::string w; words >> w;) c.launcher.push_back(w);
+    std::string& prog = c.launcher.front();
+    if (prog.find('/') == std::string::npos) {
+      const char* path = std::getenv("PATH");
+      std::istringstream dirs(path ? path : "/usr/bin:/bin");
+      for (std::string d; std::getline(dirs, d, ':');)
+        if (!d.empty() && ::access((d + "/" + prog).c_str(), X_OK) == 0) {
+          prog = d + "/" + prog;
+          break;
+        }
+    }
+    if (::access(prog.c_str(), X_OK) != 0)
+      input_error("--launcher '{}': cannot find the program {}", o.launcher, prog);
+    c.identity += " launcher " + o.launcher;
+  }
   c.jobs_option = o.jobs;
   c.rerun = o.rerun;
   c.command = o.command;
@@ -719,8 +742,9 @@ std::vector<FlutterRun> run_batch(SweepContext& ctx, const std::vector<double>& 
         const std::size_t k = queue[next++];
         const std::string rd = dir + "/" + vf_dir_name(vf[k]);
         prepare_output_dir(rd);
-        std::vector<std::string> args = {ctx.exe, "run", ctx.case_path, "--set",
-                                         fmt::format("aeroelastic.vf={}", vf[k])};
+        std::vector<std::string> args = ctx.launcher;
+        args.insert(args.end(), {ctx.exe, "run", ctx.case_path, "--set",
+                                 fmt::format("aeroelastic.vf={}", vf[k])});
         const bool restart = action[k] == ReuseAction::Restart;
         if (!restart) {
           std::error_code ec;

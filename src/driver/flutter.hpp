@@ -36,7 +36,10 @@ struct FlutterOptions {
   std::vector<std::string> overrides;  // passed to every run
   bool rerun = false;                  // run every V_f again even where a finished run exists
   std::string executable;              // the child executable (default /proc/self/exe); for tests
-  std::string command;                 // the command line as typed, for the resume hint
+  // Each run started as `<launcher> stillgrid run ...`: "mpirun -np 4" runs each distributed
+  // (docs/cluster.md); empty: the executable itself.
+  std::string launcher;
+  std::string command;  // the command line as typed, for the resume hint
 };
 
 // The sweep's directory: --output, or results/flutter_<case directory's or file's name>.

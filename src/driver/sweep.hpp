@@ -16,6 +16,7 @@ namespace sg::driver {
 struct SweepContext {
   std::string case_path, dir, exe, identity, command;
   std::vector<std::string> overrides;  // passed to every run
+  std::vector<std::string> launcher;   // the words before the executable (mpirun -np 4), or none
   int jobs_option = 0;
   bool rerun = false;
   double run_seconds = 0;  // wall time of the runs done (not reused) by this process

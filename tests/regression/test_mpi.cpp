@@ -211,3 +211,35 @@ TEST_F(Mpi, AKilledRankEndsTheRunInsteadOfHangingIt) {
   }
   EXPECT_NE(c.wait(), 0);
 }
+
+TEST_F(Mpi, FlutterSweepWithRunsUnderMpirunGivesTheSerialSweep) {
+  // A coarse wing (4 608 cells) on 2 sub-blocks, two V_f: the sweep's runs on 2 ranks each.
+  const std::string sets =
+      "--set grid.ni=48 --set grid.n_wake=8 --set grid.nj=8 --set grid.n_span=4 "
+      "--set grid.n_outboard=4 --set multigrid.levels=2 --set solver.cfl=4 "
+      "--set grid.sub_blocks=2 --set aeroelastic.duration=0.06";
+  const std::string sweep =
+      std::string("OMP_NUM_THREADS=1 OMPI_MCA_btl_vader_single_copy_mechanism=none ") +
+      STILLGRID_EXE + " flutter " + kAgard + " --vf 0.3,0.4 " + sets;
+  ASSERT_EQ(
+      std::system((sweep + " -j 2 -o " + path("serial") + " > " + path("s.log") + " 2>&1").c_str()),
+      0)
+      << read_text(path("s.log"));
+  const std::string launcher = std::string(" --launcher '") + STILLGRID_MPIEXEC +
+                               " --allow-run-as-root --oversubscribe -np 2'";
+  ASSERT_EQ(
+      std::system(
+          (sweep + launcher + " -j 2 -o " + path("np2") + " > " + path("p.log") + " 2>&1").c_str()),
+      0)
+      << read_text(path("p.log"));
+  const auto a = nlohmann::json::parse(read_text(path("serial") + "/summary.json"));
+  const auto b = nlohmann::json::parse(read_text(path("np2") + "/summary.json"));
+  ASSERT_TRUE(a["flutter_vf"].is_number()) << a.dump(1);
+  EXPECT_EQ(a["flutter_vf"], b["flutter_vf"]);
+  ASSERT_EQ(a["runs"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a["runs"][k]["damping"], b["runs"][k]["damping"]);
+    const std::string d = a["runs"][k]["dir"];
+    expect_same_results(path("serial/" + d), path("np2/" + d), {"history.csv"});
+  }
+}
