@@ -9,6 +9,13 @@
 #include <fstream>
 #include <sstream>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "core/error.hpp"
 #include "driver/boundary.hpp"
 #include "driver/flutter.hpp"
@@ -104,53 +111,127 @@ int run_rom(const RomOptions& o) {
   std::string csv =
       "mach,method,vf,freq_ratio,vf_uncertainty,flutter_mode,result,runs,vf_experiment,"
       "freq_ratio_experiment,vf_linear,freq_ratio_linear\n";
+  // The pulse runs first (those not finished before), `jobs` at a time; then, per Mach number,
+  // the identification from their files.
+  struct PulseJob {
+    double mach = 0;
+    int mode = 0;
+    std::string dir, key;
+    std::vector<std::string> sets;
+  };
+  std::vector<PulseJob> todo;
+  auto job_of = [&](double mach, int j) {
+    PulseJob p;
+    p.mach = mach;
+    p.mode = j;
+    p.dir = fmt::format("{}/M{:.3f}/pulse_mode{}", dir, mach, j);
+    p.sets = pulse_run_sets(o, mach, j);
+    p.key = "pulse velocity: BDF2\n";  // not the exact derivative of older runs
+    for (const auto& s : p.sets) p.key += s + "\n";
+    return p;
+  };
+  for (double mach : machs) {
+    prepare_output_dir(fmt::format("{}/M{:.3f}", dir, mach));
+    for (int j = 1; j <= n; ++j) {
+      PulseJob p = job_of(mach, j);
+      const nlohmann::json rec = read_json(p.dir + "/rom_run.json");
+      const nlohmann::json s = read_json(p.dir + "/summary.json");
+      const bool reuse = !o.rerun && rec.is_object() && rec.value("sets", "") == p.key &&
+                         s.is_object() && s.contains("aeroelastic") && !s.contains("stopped");
+      if (reuse) {
+        fmt::print("[M={:.3f} mode {}/{}] reused {}\n", mach, j, n, p.dir);
+        --runs_total;
+      } else {
+        todo.push_back(std::move(p));
+      }
+    }
+  }
+  const int jobs = std::max(1, o.jobs);
+  std::size_t next = 0;
+  std::vector<std::pair<pid_t, std::size_t>> running;  // child, index into todo
+  auto start = [&](std::size_t k) {
+    const PulseJob& p = todo[k];
+    const double eta =
+        runs_done > 0 ? run_seconds / runs_done / jobs * (runs_total - runs_done) : NAN;
+    fmt::print("[M={:.3f} mode {}/{}] pulse run in {} (elapsed {}, about {} left)\n", p.mach,
+               p.mode, n, p.dir, clock_text(elapsed()), clock_text(eta));
+    std::fflush(stdout);
+    RunOptions ro;
+    ro.case_path = o.case_path;
+    ro.overrides = p.sets;
+    ro.output = p.dir;
+    ro.quiet = true;
+    if (jobs == 1) return run_case(ro);
+    // A child process of this one runs it (the solver's state is per process).
+    const pid_t pid = fork();
+    if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
+    if (pid == 0) {
+      int code = 1;
+      try {
+        code = run_case(ro);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "stillgrid: error: {}\n", e.what());
+      }
+      std::fflush(nullptr);
+      _exit(code);
+    }
+    running.emplace_back(pid, k);
+    return -1;
+  };
+  auto finish = [&](std::size_t k, int code, double seconds) {
+    const PulseJob& p = todo[k];
+    if (code >= 128) {
+      for (const auto& r : running) ::kill(r.first, SIGTERM);
+      for (const auto& r : running) ::waitpid(r.first, nullptr, 0);
+      fmt::print(stderr,
+                 "stillgrid: rom stopped; finished pulse runs are kept: resume with the same "
+                 "command\n");
+      return code;
+    }
+    if (code != 0)
+      input_error("{}: the pulse run ended with exit code {} (see its summary.json)", p.dir, code);
+    run_seconds += seconds;
+    ++runs_done;
+    write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");
+    return 0;
+  };
+  std::vector<std::chrono::steady_clock::time_point> began(todo.size());
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && int(running.size()) < jobs) {
+      began[next] = std::chrono::steady_clock::now();
+      const int code = start(next);
+      if (code >= 0) {  // ran in this process
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - began[next]).count();
+        if (const int c = finish(next, code, t)) return c;
+      }
+      ++next;
+    }
+    if (running.empty()) continue;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) continue;
+    const auto it =
+        std::find_if(running.begin(), running.end(), [&](const auto& r) { return r.first == pid; });
+    if (it == running.end()) continue;
+    const std::size_t k = it->second;
+    running.erase(it);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - began[k]).count();
+    if (const int c = finish(k, code, t)) return c;
+  }
+
   for (std::size_t im = 0; im < machs.size(); ++im) {
     const double mach = machs[im];
     const std::string mdir = fmt::format("{}/M{:.3f}", dir, mach);
-    prepare_output_dir(mdir);
     const std::vector<std::string> sets = pulse_run_sets(o, mach);
     const CaseConfig c = load_case(o.case_path, sets);
     std::vector<structure::PulseRun> runs;
     nlohmann::json ae;
     for (int j = 1; j <= n; ++j) {
-      const std::string rdir = fmt::format("{}/pulse_mode{}", mdir, j);
-      const std::vector<std::string> rs = pulse_run_sets(o, mach, j);
-      std::string key = "pulse velocity: BDF2\n";  // not the exact derivative of older runs
-      for (const auto& s : rs) key += s + "\n";
-      const nlohmann::json rec = read_json(rdir + "/rom_run.json");
-      nlohmann::json s = read_json(rdir + "/summary.json");
-      const bool reuse = !o.rerun && rec.is_object() && rec.value("sets", "") == key &&
-                         s.is_object() && s.contains("aeroelastic") && !s.contains("stopped");
-      if (!reuse) {
-        const double eta =
-            runs_done > 0 ? run_seconds / runs_done * (runs_total - (int(im) * n + j - 1)) : NAN;
-        fmt::print("[M={:.3f} mode {}/{}] pulse run in {} (elapsed {}, about {} left)\n", mach, j,
-                   n, rdir, clock_text(elapsed()), clock_text(eta));
-        std::fflush(stdout);
-        RunOptions ro;
-        ro.case_path = o.case_path;
-        ro.overrides = rs;
-        ro.output = rdir;
-        ro.quiet = true;
-        const auto r0 = std::chrono::steady_clock::now();
-        const int code = run_case(ro);
-        if (code >= 128) {
-          fmt::print(stderr,
-                     "stillgrid: rom stopped; finished pulse runs are kept: resume with the same "
-                     "command\n");
-          return code;
-        }
-        if (code != 0)
-          input_error("{}: the pulse run ended with exit code {} (see its summary.json)", rdir,
-                      code);
-        run_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-        ++runs_done;
-        write_file_atomic(rdir + "/rom_run.json", nlohmann::json{{"sets", key}}.dump() + "\n");
-        s = read_json(rdir + "/summary.json");
-      } else {
-        fmt::print("[M={:.3f} mode {}/{}] reused {}\n", mach, j, n, rdir);
-        --runs_total;
-      }
+      const std::string rdir = job_of(mach, j).dir;
+      const nlohmann::json s = read_json(rdir + "/summary.json");
       ae = s["aeroelastic"];
       const auto cols = read_columns(rdir + "/history.csv");
       structure::PulseRun pr;
