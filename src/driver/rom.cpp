@@ -44,8 +44,14 @@ std::map<std::string, std::vector<double>> read_columns(const std::string& path)
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::size_t k = 0;
-    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k)
-      cols[names[k]].push_back(std::stod(c));
+    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k) {
+      // strtod, not stod: a subnormal value is a number (a pulse run's unexcited modes decay to
+      // 1e-310 over a long record, and std::stod throws out_of_range for it).
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      if (end == c.c_str()) input_error("{}: '{}' in column {} is not a number", path, c, names[k]);
+      cols[names[k]].push_back(v);
+    }
   }
   return cols;
 }
