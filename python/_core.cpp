@@ -107,8 +107,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "run_flutter",
       [](const std::string& case_path, const std::optional<std::string>& vf,
-         const std::vector<std::string>& overrides, const std::string& output, int jobs,
-         bool rerun) {
+         const std::vector<std::string>& overrides, const std::string& output, int jobs, bool rerun,
+         const std::string& launcher) {
         sg::driver::FlutterOptions o;
         o.case_path = case_path;
         o.vf = vf;
@@ -116,6 +116,7 @@ PYBIND11_MODULE(_core, m) {
         o.output = output;
         o.jobs = jobs;
         o.rerun = rerun;
+        o.launcher = launcher;
         o.executable = STILLGRID_EXE;  // the children are runs of the executable, not of Python
         o.command = "stillgrid flutter " + case_path;
         const int code = sg::driver::run_flutter(o);
@@ -123,17 +124,21 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("case"), py::arg("vf"), py::arg("overrides") = std::vector<std::string>{},
       py::arg("output") = "", py::arg("jobs") = 0, py::arg("rerun") = false,
+      py::arg("launcher") = "",
       "Runs a flutter sweep (vf: a list) or, with vf None, the automatic search, as `stillgrid "
       "flutter` does; returns (exit status, directory).");
   m.def(
       "run_boundary",
       [](const std::string& case_path, const std::string& methods, const std::string& machs,
-         const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
+         const std::vector<std::string>& overrides, const std::string& output, int jobs, bool rerun,
+         const std::string& launcher) {
         sg::driver::BoundaryOptions o;
         o.flutter.case_path = case_path;
         o.flutter.overrides = overrides;
         o.flutter.output = output;
+        o.flutter.jobs = jobs;
         o.flutter.rerun = rerun;
+        o.flutter.launcher = launcher;
         o.flutter.executable = STILLGRID_EXE;
         o.flutter.command = "stillgrid boundary " + case_path;
         o.methods = methods;
@@ -142,23 +147,28 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("case"), py::arg("methods") = "both", py::arg("machs") = "",
       py::arg("overrides") = std::vector<std::string>{}, py::arg("output") = "",
-      py::arg("rerun") = false,
+      py::arg("jobs") = 0, py::arg("rerun") = false, py::arg("launcher") = "",
       "The flutter boundary over the case's conditions table, as `stillgrid boundary` runs it; "
       "returns its exit status.");
   m.def(
       "run_rom",
       [](const std::string& case_path, const std::string& machs,
-         const std::vector<std::string>& overrides, const std::string& output, bool rerun) {
+         const std::vector<std::string>& overrides, const std::string& output, int jobs, bool rerun,
+         const std::string& launcher) {
         sg::driver::RomOptions o;
         o.case_path = case_path;
         o.machs = machs;
         o.overrides = overrides;
         o.output = output;
+        o.jobs = std::max(1, jobs);
         o.rerun = rerun;
+        o.launcher = launcher;
+        o.executable = STILLGRID_EXE;  // a launched run is the executable's, not Python's
         return sg::driver::run_rom(o);
       },
       py::arg("case"), py::arg("machs") = "", py::arg("overrides") = std::vector<std::string>{},
-      py::arg("output") = "", py::arg("rerun") = false,
+      py::arg("output") = "", py::arg("jobs") = 1, py::arg("rerun") = false,
+      py::arg("launcher") = "",
       "The reduced-order flutter points, as `stillgrid rom` computes them; returns its exit "
       "status.");
   m.attr("executable") = STILLGRID_EXE;

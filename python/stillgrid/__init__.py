@@ -85,33 +85,39 @@ def run(case, overrides=None, output=None, restart=None, quiet=True):
     return read_results(directory, code)
 
 
-def flutter(case, vf=None, overrides=None, output=None, jobs=0, rerun=False):
+def flutter(case, vf=None, overrides=None, output=None, jobs=0, rerun=False, launcher=None):
     """The flutter point as ``stillgrid flutter`` finds it: without `vf` the automatic search for
     the zero of the damping, with `vf` (a list of speed indices) that sweep; one child run per
-    V_f, in parallel. Returns its summary.json as a dict, with "exit_code"."""
+    V_f, `jobs` in parallel, each under `launcher` if given (``"mpirun -np 4"``: distributed).
+    Returns its summary.json as a dict, with "exit_code"."""
     text = None if vf is None else vf if isinstance(vf, str) else ",".join(f"{v:g}" for v in vf)
     code, directory = _core.run_flutter(str(case), text, _overrides(overrides), output or "",
-                                        jobs, rerun)
+                                        jobs, rerun, launcher or "")
     with open(os.path.join(directory, "summary.json")) as f:
         summary = json.load(f)
     summary["exit_code"] = code
     return summary
 
 
-def boundary(case, methods="both", machs=None, overrides=None, output=None, rerun=False):
+def boundary(case, methods="both", machs=None, overrides=None, output=None, jobs=0, rerun=False,
+             launcher=None):
     """The flutter boundary over the case's conditions table, as ``stillgrid boundary`` runs it
-    (an automatic search per Mach number and wall method; resumable). Returns boundary.json as a
-    dict, with "exit_code". `machs`: a subset of the table's Mach numbers."""
+    (an automatic search per Mach number and wall method; resumable; `jobs` and `launcher` as in
+    flutter()). Returns boundary.json as a dict, with "exit_code". `machs`: a subset of the
+    table's Mach numbers."""
     m = "" if machs is None else ",".join(f"{x:g}" for x in machs)
-    code = _core.run_boundary(str(case), methods, m, _overrides(overrides), output or "", rerun)
+    code = _core.run_boundary(str(case), methods, m, _overrides(overrides), output or "", jobs,
+                              rerun, launcher or "")
     return _summary(output, "boundary", case, "boundary.json", code)
 
 
-def rom(case, machs=None, overrides=None, output=None, rerun=False):
+def rom(case, machs=None, overrides=None, output=None, jobs=1, rerun=False, launcher=None):
     """The reduced-order flutter points (pulse runs, identified aerodynamics, root locus), as
-    ``stillgrid rom`` computes them. Returns its boundary.json as a dict, with "exit_code"."""
+    ``stillgrid rom`` computes them: `jobs` pulse runs at a time, each under `launcher` if given.
+    Returns its boundary.json as a dict, with "exit_code"."""
     m = "" if machs is None else ",".join(f"{x:g}" for x in machs)
-    code = _core.run_rom(str(case), m, _overrides(overrides), output or "", rerun)
+    code = _core.run_rom(str(case), m, _overrides(overrides), output or "", jobs, rerun,
+                         launcher or "")
     return _summary(output, "rom", case, "boundary.json", code)
 
 

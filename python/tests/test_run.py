@@ -59,3 +59,10 @@ def test_boundary_and_rom_bad_input_is_an_input_error(root, tmp_path):
         stillgrid.boundary("cases/agard445", methods="sideways", output=str(tmp_path / "b"))
     with pytest.raises(stillgrid.InputError, match="1.5"):
         stillgrid.rom("cases/agard445", machs=[1.5], output=str(tmp_path / "r"))
+    # A launcher that is not there is named before any run starts.
+    with pytest.raises(stillgrid.InputError, match="no-such-launcher"):
+        stillgrid.rom("cases/agard445", machs=[0.96], output=str(tmp_path / "l"),
+                      launcher="no-such-launcher -np 2")
+    with pytest.raises(stillgrid.InputError, match="no-such-launcher"):
+        stillgrid.flutter("cases/agard445", [0.3], output=str(tmp_path / "f"),
+                          launcher="no-such-launcher -np 2")

@@ -83,6 +83,8 @@ CLI::App* add_rom_command(CLI::App& app, RomOptions& o) {
   r->add_option("--lags", o.lags, "lag roots of the rational-function fit (8)");
   r->add_option("--jobs,-j", o.jobs,
                 "pulse runs at a time, each in a process of its own (1: in this process)");
+  r->add_option("--launcher", o.launcher,
+                "start each pulse run under this command, e.g. \"mpirun -np 4\" (docs/cluster.md)");
   r->add_option("--linear", o.linear, "the linear-theory table shown with the results");
   r->add_option("--compare", o.compare, "a `stillgrid boundary` directory to put beside");
   r->add_flag("--continuous", o.continuous,

@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
   if (sg::par::distributed() && !*run)
     fail(1,
          "stillgrid: error: under mpirun only `stillgrid run` is distributed; `flutter`, "
-         "`boundary`, `rom` and `bench` start without mpirun (docs/cluster.md)\n");
+         "`boundary` and `rom` start without it and take --launcher \"mpirun -np N\" for their "
+         "runs; "
+         "`bench` is one process (docs/cluster.md)\n");
   try {
     if (*run) return sg::driver::run_case(ro);
     if (*flutter) return sg::driver::run_flutter(fo);

@@ -388,6 +388,27 @@ constexpr const char* kRecordFile = "sweep_run.json";
 
 }  // namespace
 
+std::vector<std::string> launcher_words(const std::string& launcher) {
+  std::vector<std::string> words;
+  std::istringstream in(launcher);
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty())
+    input_error("--launcher '{}': expected a command, e.g. \"mpirun -np 4\"", launcher);
+  std::string& prog = words.front();
+  if (prog.find('/') == std::string::npos) {
+    const char* path = std::getenv("PATH");
+    std::istringstream dirs(path ? path : "/usr/bin:/bin");
+    for (std::string d; std::getline(dirs, d, ':');)
+      if (!d.empty() && ::access((d + "/" + prog).c_str(), X_OK) == 0) {
+        prog = d + "/" + prog;
+        break;
+      }
+  }
+  if (::access(prog.c_str(), X_OK) != 0)
+    input_error("--launcher '{}': cannot find the program {}", launcher, prog);
+  return words;
+}
+
 int available_cores() {
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -593,25 +614,11 @@ SweepContext make_sweep_context(const std::string& case_path, const std::string&
   c.identity = run_identity(id, c.exe);
   if (!o.launcher.empty()) {
     // The launcher execs the executable by name in another process: the real path, not
-    // /proc/self/exe; the launcher itself from PATH. Its runs are not those of another launcher
-    // (a rank count without grid.sub_blocks changes the bits).
-    namespace fs = std::filesystem;
+    // /proc/self/exe. Its runs are not those of another launcher (a rank count without
+    // grid.sub_blocks changes the bits).
     std::error_code ec;
     c.exe = fs::canonical(c.exe, ec).string();
-    std::istringstream words(o.launcher);
-    for (std::string w; words >> w;) c.launcher.push_back(w);
-    std::string& prog = c.launcher.front();
-    if (prog.find('/') == std::string::npos) {
-      const char* path = std::getenv("PATH");
-      std::istringstream dirs(path ? path : "/usr/bin:/bin");
-      for (std::string d; std::getline(dirs, d, ':');)
-        if (!d.empty() && ::access((d + "/" + prog).c_str(), X_OK) == 0) {
-          prog = d + "/" + prog;
-          break;
-        }
-    }
-    if (::access(prog.c_str(), X_OK) != 0)
-      input_error("--launcher '{}': cannot find the program {}", o.launcher, prog);
+    c.launcher = launcher_words(o.launcher);
     c.identity += " launcher " + o.launcher;
   }
   c.jobs_option = o.jobs;

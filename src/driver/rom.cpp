@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -134,6 +135,8 @@ int run_rom(const RomOptions& o) {
     p.sets = pulse_run_sets(o, mach, j);
     p.key = "pulse velocity: BDF2\n";  // not the exact derivative of older runs
     for (const auto& s : p.sets) p.key += s + "\n";
+    // Without grid.sub_blocks the rank count cuts the grid, which changes the bits.
+    if (!o.launcher.empty()) p.key += "launcher " + o.launcher + "\n";
     return p;
   };
   for (double mach : machs) {
@@ -153,6 +156,17 @@ int run_rom(const RomOptions& o) {
     }
   }
   const int jobs = std::max(1, o.jobs);
+  // With a launcher each pulse run is `<launcher> stillgrid run ...` (mpirun -np 4: distributed),
+  // the executable by its real path.
+  std::vector<std::string> launch;
+  if (!o.launcher.empty()) {
+    launch = launcher_words(o.launcher);
+    std::error_code ec;
+    launch.push_back(
+        std::filesystem::canonical(o.executable.empty() ? "/proc/self/exe" : o.executable, ec)
+            .string());
+    launch.insert(launch.end(), {"run", o.case_path});  // its progress to stdout.log
+  }
   std::size_t next = 0;
   std::vector<std::pair<pid_t, std::size_t>> running;  // child, index into todo
   auto start = [&](std::size_t k) {
@@ -167,10 +181,31 @@ int run_rom(const RomOptions& o) {
     ro.overrides = p.sets;
     ro.output = p.dir;
     ro.quiet = true;
-    if (jobs == 1) return run_case(ro);
-    // A child process of this one runs it (the solver's state is per process).
+    if (jobs == 1 && launch.empty()) return run_case(ro);
+    // A child process of this one runs it (the solver's state is per process), or execs the
+    // launcher, its output to the run's stdout.log and stderr.log.
+    std::vector<std::string> args = launch;
+    if (!args.empty()) {
+      prepare_output_dir(p.dir);
+      args.insert(args.end(), {"--output", ro.output});
+      for (const auto& s : ro.overrides) args.insert(args.end(), {"--set", s});
+    }
+    std::vector<char*> av;
+    for (auto& a : args) av.push_back(a.data());
+    av.push_back(nullptr);
+    const std::string out_log = p.dir + "/stdout.log", err_log = p.dir + "/stderr.log";
     const pid_t pid = fork();
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
+    if (pid == 0 && !args.empty()) {
+      const int out = ::open(out_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = ::open(err_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (out >= 0) dup2(out, 1);
+      if (err >= 0) dup2(err, 2);
+      execv(av[0], av.data());
+      const char msg[] = "stillgrid: error: rom: cannot execute the launcher\n";
+      [[maybe_unused]] auto w = write(2, msg, sizeof(msg) - 1);
+      _exit(127);
+    }
     if (pid == 0) {
       int code = 1;
       try {
@@ -195,7 +230,8 @@ int run_rom(const RomOptions& o) {
       return code;
     }
     if (code != 0)
-      input_error("{}: the pulse run ended with exit code {} (see its summary.json)", p.dir, code);
+      input_error("{}: the pulse run ended with exit code {} (see its summary.json{})", p.dir, code,
+                  launch.empty() ? "" : " and stderr.log");
     run_seconds += seconds;
     ++runs_done;
     write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");

@@ -22,7 +22,9 @@ struct RomOptions {
   int lags = 8;                            // lag roots of the rational-function fit
   bool continuous = false;                 // the modal equations in continuous time
   bool rerun = false;
-  int jobs = 1;  // pulse runs at a time (each in a child process when more than one)
+  int jobs = 1;          // pulse runs at a time (each in a child process when more than one)
+  std::string launcher;  // each pulse run started as `<launcher> stillgrid run ...` (mpirun -np 4)
+  std::string executable;  // the stillgrid of those runs (default: this process's executable)
   std::string linear = "@data/agard445_flutter_sdpm_linear_computed.csv";
   std::string compare;  // a `stillgrid boundary` directory whose points are put beside
 };

@@ -54,6 +54,9 @@ class SweepSignals {
   SignalScope scope_;
 };
 
+// The words of a --launcher ("mpirun -np 4"), its program found on PATH; an InputError if it is
+// not there.
+std::vector<std::string> launcher_words(const std::string& launcher);
 // The cores this process may use (its affinity mask).
 int available_cores();
 // OMP_NUM_THREADS as a positive number, else 0.

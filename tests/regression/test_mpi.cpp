@@ -243,3 +243,30 @@ TEST_F(Mpi, FlutterSweepWithRunsUnderMpirunGivesTheSerialSweep) {
     expect_same_results(path("serial/" + d), path("np2/" + d), {"history.csv"});
   }
 }
+
+TEST_F(Mpi, ReducedOrderModelWithPulseRunsUnderMpirunGivesTheSerialModel) {
+  // The coarse wing on 2 sub-blocks, one Mach number: each pulse run on 2 ranks.
+  const std::string rom =
+      std::string("OMP_NUM_THREADS=1 OMPI_MCA_btl_vader_single_copy_mechanism=none ") +
+      STILLGRID_EXE + " rom " + kAgard +
+      " --machs 0.96 --duration 0.06 --range 0.2,0.8 -j 2 --set grid.ni=48 --set grid.n_wake=8 "
+      "--set grid.nj=8 --set grid.n_span=4 --set grid.n_outboard=4 --set multigrid.levels=2 "
+      "--set solver.cfl=4 --set grid.sub_blocks=2";
+  ASSERT_EQ(std::system((rom + " -o " + path("serial") + " > " + path("s.log") + " 2>&1").c_str()),
+            0)
+      << read_text(path("s.log"));
+  const std::string launcher = std::string(" --launcher '") + STILLGRID_MPIEXEC +
+                               " --allow-run-as-root --oversubscribe -np 2'";
+  ASSERT_EQ(std::system(
+                (rom + launcher + " -o " + path("np2") + " > " + path("p.log") + " 2>&1").c_str()),
+            0)
+      << read_text(path("p.log"));
+  // The runs were distributed: each printed its halo traffic.
+  EXPECT_NE(read_text(path("np2/M0.960/pulse_mode1/stdout.log")).find("halo:"), std::string::npos)
+      << read_text(path("np2/M0.960/pulse_mode1/stdout.log"));
+  for (int j = 1; j <= 4; ++j) {
+    const std::string d = "M0.960/pulse_mode" + std::to_string(j);
+    expect_same_results(path("serial/" + d), path("np2/" + d), {"history.csv"});
+  }
+  EXPECT_EQ(read_text(path("serial/boundary.csv")), read_text(path("np2/boundary.csv")));
+}
