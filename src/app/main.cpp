@@ -114,8 +114,11 @@ int main(int argc, char** argv) {
                         "written, the last checkpoint among them, are kept\n",
                         m.bytes / 1e9, m.source));
   } catch (const std::exception& e) {
-    if (!sg::par::distributed()) throw;
-    fail(70, fmt::format("stillgrid: internal error: {}\n", e.what()));
+    // Not bad input: a bug. One line and status 70 (EX_SOFTWARE) instead of std::terminate's
+    // abort, on one rank or many (files are written atomically, so what was written is intact).
+    fail(70, fmt::format("stillgrid: internal error (a bug; please report it with the command "
+                         "line): {}\n",
+                         e.what()));
   }
   return 0;
 }
