@@ -107,7 +107,8 @@ def main():
     for name, s in (("V_f", vf), ("ω_f/ω_α", fr)):
         if "order" not in s:
             continue
-        p = "none (not monotone)" if s["order"] is None else f"{s['order']:.2f}"
+        p = ("none (not monotone, or the differences do not shrink)" if s["order"] is None
+             else f"{s['order']:.2f}")
         if s["asymptotic"]:
             print(f"{name}: observed order {p}, extrapolated {s['extrapolated']:.4f}, "
                   f"GCI of the finest grid {100 * s['gci_finest']:.1f} %")
