@@ -11,6 +11,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -196,6 +197,7 @@ int run_rom(const RomOptions& o) {
     const std::string out_log = p.dir + "/stdout.log", err_log = p.dir + "/stderr.log";
     const pid_t pid = fork();
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
+    if (pid == 0) prctl(PR_SET_PDEATHSIG, SIGTERM);  // a pulse run does not outlive `rom`
     if (pid == 0 && !args.empty()) {
       const int out = ::open(out_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int err = ::open(err_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
