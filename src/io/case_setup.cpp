@@ -71,6 +71,7 @@ gridgen::WingSpec wing_spec(const GridConfig& g) {
   spec.n_outboard = g.n_outboard;
   spec.farfield = g.farfield;
   spec.span_farfield = g.span_farfield;
+  spec.tip_spacing = g.tip_spacing;
   spec.wall_spacing = g.wall_spacing;
   spec.wake_aspect = g.wake_aspect;
   if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;

@@ -38,6 +38,7 @@ struct GridConfig {
   double sweep_deg = 45;                                             // quarter-chord sweep
   int n_span = 16, n_tip_closure = 4, n_outboard = 8, refinement = 0;
   double span_farfield = 10;  // root chords beyond the tip
+  double tip_spacing = 0;     // m, spanwise cell at the tip (WingSpec::tip_spacing); 0 = automatic
   // grid files
   std::string file;
   std::vector<BcSpec> bc;

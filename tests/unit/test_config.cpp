@@ -215,6 +215,29 @@ TEST(Config, GridBcEntries) {
 
 class CaseFiles : public testing::ScratchDirTest {};
 
+TEST(Config, WingClosureKeysReachTheGrid) {
+  // A closure of 8 cells of half the automatic tip spacing is as wide as the default one of 4:
+  // the study of the closure's resolution (docs/validation.md §5) refines it without widening it.
+  const std::vector<std::string> coarse = {
+      "grid.type=\"wing\"", "grid.ni=48",        "grid.n_wake=8",      "grid.nj=8",
+      "grid.n_span=12",     "grid.n_outboard=4", "multigrid.levels=2", "grid.smoothing=0"};
+  std::vector<std::string> fine = coarse;
+  fine.push_back("grid.n_tip_closure=8");
+  fine.push_back("grid.tip_spacing=0.0079375");
+  const Grid a = make_case_grid(parse_case("", "case.toml", coarse));
+  const Grid b = make_case_grid(parse_case("", "case.toml", fine));
+  const Block &ba = a.blocks[0], &bb = b.blocks[0];
+  const real semispan = 0.762, h = 0.25 * semispan / 12;
+  // Node k = 12 (the last wing node, z_tip) is the same in both; b has 8 cells of h/2 after it.
+  EXPECT_NEAR(ba.node(0, 0, 12).z, semispan - 4 * h, 1e-12);
+  EXPECT_NEAR(bb.node(0, 0, 12).z, semispan - 4 * h, 1e-12);
+  for (int k = 13; k <= 20; ++k)
+    EXPECT_NEAR(bb.node(0, 0, k).z - bb.node(0, 0, k - 1).z, h / 2, 1e-12);
+  EXPECT_NEAR(bb.node(0, 0, 20).z, semispan, 1e-12);
+  const std::string msg = parse_error("[grid]\ntype = \"wing\"\n", {"grid.tip_spacing=-1"});
+  EXPECT_TRUE(contains(msg, "grid.tip_spacing = -1 is out of range")) << msg;
+}
+
 TEST_F(CaseFiles, MissingCaseFile) {
   const std::string none = (dir_ / "none").string();
   std::string msg = error_of([&] { load_case(none); });
