@@ -509,6 +509,15 @@ int run_case(const RunOptions& o) {
     put("max_skew_deg", quality.max_skew_deg);
     put("max_volume_ratio", quality.max_volume_ratio);
     put("min_volume", quality.min_volume);
+    if (const auto w = wing_grid_quality(c, grid)) {
+      // The spanwise distribution, which the AGARD flutter point is most sensitive to
+      // (docs/validation.md §5): lengths in m.
+      q["wing"] = {{"largest_span_cell", w->largest_span_cell},
+                   {"tip_span_cell", w->tip_spacing},
+                   {"max_span_growth", w->max_span_growth},
+                   {"outboard_ratio", w->outboard_ratio},
+                   {"min_wall_angle_deg", w->min_wall_angle_deg}};
+    }
   }
   if (!failure.empty()) s["failure"] = failure;
   write_history_csv(steady_csv, res.history);

@@ -391,6 +391,14 @@ WingGridQuality measure_wing_grid(const Grid& grid, const WingSpec& spec) {
           std::min(q.min_wall_angle_deg, std::asin(std::min(sine, 1.0)) * 180 / kPi);
     }
   q.tip_spacing = b.node(l.i_le, 0, l.k_tip).z - b.node(l.i_le, 0, l.k_tip - 1).z;
+  for (int k = 0; k < l.k_close; ++k) {
+    const double h = b.node(l.i_le, 0, k + 1).z - b.node(l.i_le, 0, k).z;
+    if (k < l.k_tip) q.largest_span_cell = std::max(q.largest_span_cell, h);
+    if (k > 0) {
+      const double h0 = b.node(l.i_le, 0, k).z - b.node(l.i_le, 0, k - 1).z;
+      q.max_span_growth = std::max(q.max_span_growth, std::max(h / h0, h0 / h));
+    }
+  }
   const int k1 = std::min(l.k_close + 2, nk);
   q.outboard_ratio = (b.node(0, 0, k1).z - b.node(0, 0, k1 - 1).z) /
                      (b.node(0, 0, k1 - 1).z - b.node(0, 0, k1 - 2).z);

@@ -103,6 +103,9 @@ struct WingGridQuality {
                                    // on the wing (k <= k_tip, trailing edges excluded), 90 = normal
   double tip_spacing = 0;          // spanwise size of the last wing cell at the leading edge, m
   double outboard_ratio = 0;       // growth ratio of the spanwise cells outboard of the tip
+  double largest_span_cell = 0;    // largest spanwise cell of the wing at the leading edge, m
+  double max_span_growth = 0;      // largest size ratio (>= 1) of neighbouring spanwise cells of
+                                   // the wing and the closure at the leading edge
 };
 WingGridQuality measure_wing_grid(const Grid& grid, const WingSpec& spec);
 

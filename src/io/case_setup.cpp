@@ -139,6 +139,11 @@ void check_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool s
       human_bytes(have.bytes), have.source);
 }
 
+std::optional<gridgen::WingGridQuality> wing_grid_quality(const CaseConfig& c, const Grid& grid) {
+  if (c.grid.type != "wing") return std::nullopt;
+  return gridgen::measure_wing_grid(grid.whole ? *grid.whole : grid, wing_spec(c.grid));
+}
+
 Grid make_case_grid(const CaseConfig& c, std::string* source) {
   const GridConfig& g = c.grid;
   Grid grid;

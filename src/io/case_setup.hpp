@@ -1,6 +1,9 @@
 // From a case configuration to a grid and solver parameters.
 #pragma once
+#include <optional>
+
 #include "coupling/modal_wall.hpp"
+#include "gridgen/wing.hpp"
 #include "io/config.hpp"
 #include "mesh/grid.hpp"
 #include "solver/multigrid.hpp"
@@ -12,6 +15,10 @@ namespace sg {
 // would need more memory than is available is refused first (check_memory): a generated one
 // before it is built, a grid file once read.
 Grid make_case_grid(const CaseConfig& c, std::string* source = nullptr);
+
+// The built-in wing grid's own quality figures (gridgen::measure_wing_grid) of a case's grid
+// (of the uncut grid when it was cut into sub-blocks); nothing for other grid types.
+std::optional<gridgen::WingGridQuality> wing_grid_quality(const CaseConfig& c, const Grid& grid);
 
 // The memory the flow solver (Multigrid::memory_bytes, the `memory_bytes_per_cell` of
 // summary.json times the cells) needs for blocks of these cells with the case's multigrid

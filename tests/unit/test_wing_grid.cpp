@@ -204,6 +204,31 @@ TEST(WingGrid, TipClosesSmoothlyToZeroThickness) {
   EXPECT_LT(q.outboard_ratio, 2.0);
 }
 
+TEST(WingGrid, SpanwiseCellsReportedAndEvenedOutByMoreCells) {
+  // The stretching to a tip cell of ¼ semispan / n_span makes mid-span cells larger than the
+  // mean; more wing cells with the same tip cell make them smaller and the growth gentler.
+  WingSpec s;
+  s.smoothing_iterations = 0;
+  s.n_span = 12;
+  const WingLayout l = wing_layout(s);
+  const Grid g = make_wing_grid(s);
+  const WingGridQuality q = measure_wing_grid(g, s);
+  const Block& b = g.blocks[0];
+  const double mean = b.node(l.i_le, 0, l.k_tip).z / l.n_span;
+  EXPECT_GT(q.largest_span_cell, 1.4 * mean);
+  EXPECT_GT(q.max_span_growth, 1.25);
+  for (int k = 0; k < l.k_tip; ++k)
+    EXPECT_LE(b.node(l.i_le, 0, k + 1).z - b.node(l.i_le, 0, k).z, q.largest_span_cell);
+  WingSpec f = s;
+  f.n_span = 28;
+  f.tip_spacing = 0.25 * s.semispan / s.n_span;
+  const WingGridQuality qf = measure_wing_grid(make_wing_grid(f), f);
+  EXPECT_NEAR(qf.tip_spacing, q.tip_spacing, 1e-12);
+  EXPECT_LT(qf.largest_span_cell, 0.5 * q.largest_span_cell);
+  EXPECT_LT(qf.max_span_growth, 1.1);
+  EXPECT_GE(qf.max_span_growth, 1.0);
+}
+
 TEST(WingGrid, FarFieldAtLeastTenRootChordsAway) {
   const WingSpec s;
   const Grid& g = default_grid();
