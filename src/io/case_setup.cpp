@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <string_view>
+#include <utility>
 
 #include "core/error.hpp"
 #include "gridgen/airfoil.hpp"
@@ -139,6 +141,38 @@ void check_memory(const CaseConfig& c, const std::vector<Index3>& blocks, bool s
       human_bytes(have.bytes), have.source);
 }
 
+namespace {
+
+// The generators name the fields of their spec (WingSpec.n_normal); the user set keys of the
+// case file's [grid]: the message again, with the file and the key.
+template <class Build>
+Grid with_case_keys(const CaseConfig& c, Build&& build) {
+  try {
+    return build();
+  } catch (const InputError& e) {
+    static constexpr std::pair<std::string_view, std::string_view> keys[] = {
+        {"WingSpec.section", "grid.airfoil"},
+        {"WingSpec.n_normal", "grid.nj"},
+        {"WingSpec.n_chord", "grid.ni − 2 n_wake"},
+        {"WingSpec.sweep_quarter_chord_deg", "grid.sweep_deg"},
+        {"WingSpec.smoothing_iterations", "grid.smoothing"},
+        {"CGridSpec.n_airfoil", "grid.ni − 2 n_wake"},
+        {"CGridSpec.n_normal", "grid.nj"},
+        {"CGridSpec.smoothing_iterations", "grid.smoothing"},
+        {"WingSpec.", "grid."},
+        {"CGridSpec.", "grid."}};
+    std::string m = e.what();
+    for (const auto& [from, to] : keys)
+      if (m.starts_with(from)) {
+        m = std::string(to) + m.substr(from.size());
+        break;
+      }
+    input_error("{}: {}", c.file, m);
+  }
+}
+
+}  // namespace
+
 std::optional<gridgen::WingGridQuality> wing_grid_quality(const CaseConfig& c, const Grid& grid) {
   if (c.grid.type != "wing") return std::nullopt;
   return gridgen::measure_wing_grid(grid.whole ? *grid.whole : grid, wing_spec(c.grid));
@@ -153,13 +187,13 @@ Grid make_case_grid(const CaseConfig& c, std::string* source) {
   if (g.type == "naca") {
     const gridgen::CGridSpec spec = cgrid_spec(g);
     check_memory(c, {{g.ni, g.nj, 1}}, true);
-    grid = gridgen::make_airfoil_cgrid(spec);
+    grid = with_case_keys(c, [&] { return gridgen::make_airfoil_cgrid(spec); });
     src = fmt::format("{} (built-in NACA {} C grid)", c.file, g.airfoil);
   } else if (g.type == "wing") {
     const gridgen::WingSpec spec = wing_spec(g);
     const gridgen::WingLayout wl = gridgen::wing_layout(spec);
     check_memory(c, {{wl.ni, wl.nj, wl.nk}}, false);
-    grid = gridgen::make_wing_grid(spec);
+    grid = with_case_keys(c, [&] { return gridgen::make_wing_grid(spec); });
     src = fmt::format("{} (built-in {} wing C-H grid)", c.file, g.airfoil);
   } else {
     src = g.file;

@@ -238,6 +238,21 @@ TEST(Config, WingClosureKeysReachTheGrid) {
   EXPECT_TRUE(contains(msg, "grid.tip_spacing = -1 is out of range")) << msg;
 }
 
+TEST(Config, GeneratorErrorsNameTheCaseFileAndKey) {
+  // The generators check their specs; the message names the case file and the [grid] key.
+  const auto grid_error = [](const std::string& text, const std::vector<std::string>& sets) {
+    return error_of([&] { make_case_grid(parse_case(text, "case.toml", sets)); });
+  };
+  std::string msg = grid_error("[grid]\ntype = \"wing\"\n", {"grid.tip_spacing=0.5"});
+  EXPECT_TRUE(msg.starts_with("case.toml: grid.tip_spacing = 0.5: expected 0 (automatic)")) << msg;
+  msg = grid_error("[grid]\ntype = \"wing\"\n", {"grid.sweep_deg=0", "grid.tip_chord=0.6"});
+  EXPECT_TRUE(msg.starts_with("case.toml: grid.tip_chord = 0.6: expected")) << msg;
+  msg = grid_error("[grid]\ntype = \"naca\"\n", {"grid.ni=21", "grid.n_wake=3"});
+  EXPECT_TRUE(msg.starts_with("case.toml: grid.ni − 2 n_wake = 15: expected an even number"))
+      << msg;
+  EXPECT_TRUE(one_line(msg));
+}
+
 TEST_F(CaseFiles, MissingCaseFile) {
   const std::string none = (dir_ / "none").string();
   std::string msg = error_of([&] { load_case(none); });
