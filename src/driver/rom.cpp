@@ -273,10 +273,17 @@ int run_rom(const RomOptions& o) {
     const CaseConfig c = load_case(o.case_path, sets);
     std::vector<structure::PulseRun> runs;
     nlohmann::json ae;
+    // A pulse run whose steady start stopped short of its residual drop (solver.max_cycles)
+    // pulses an unconverged flow: its response carries the flow's own drift.
+    std::vector<std::string> unconverged;
     for (int j = 1; j <= n; ++j) {
       const std::string rdir = job_of(mach, j).dir;
       const nlohmann::json s = read_json(rdir + "/summary.json");
       ae = s["aeroelastic"];
+      if (s.value("converged", true) == false)
+        unconverged.push_back(fmt::format("{} ({:.2f} orders in {} cycles)", rdir,
+                                          s.value("residual_drop_orders", 0.0),
+                                          s.value("cycles", 0)));
       const auto cols = read_columns(rdir + "/history.csv");
       structure::PulseRun pr;
       pr.mode = j - 1;
@@ -343,8 +350,15 @@ int run_rom(const RomOptions& o) {
         {"k_max", gaf.k.back()},
         {"pulse_speed", u},
         {"pulse_amplitude", o.amplitude},
-        {"dt_seconds", runs[0].dt}};
+        {"dt_seconds", runs[0].dt},
+        {"unconverged_steady_starts", unconverged}};
     write_file_atomic(mdir + "/rom.json", mj.dump(2) + "\n");
+    for (const std::string& u : unconverged)
+      fmt::print(
+          "[M={:.3f}] warning: the steady start of {} did not reach its residual drop: the model "
+          "is identified about an unconverged flow (raise solver.max_cycles, or see "
+          "docs/validation.md §5)\n",
+          mach, u);
     const FlutterCondition* e = row(table, mach);
     const FlutterCondition* l = row(linear, mach);
     auto opt = [](const std::optional<double>& v) {

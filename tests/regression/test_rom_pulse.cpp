@@ -57,3 +57,39 @@ TEST_F(RomPulseRun, InnerIterationsConvergeWhileThePulseMovesTheWall) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(RomPulseRun, UnconvergedSteadyStartsAreNamedInRomJson) {
+  // Pulse runs whose steady start stops short of its drop (3 cycles here) are listed in rom.json
+  // (and a warning is printed): the model is then identified about an unconverged flow. With
+  // the steady start converged the list is empty.
+  sg::driver::RomOptions o;
+  o.case_path = STILLGRID_SOURCE_DIR "/cases/agard445";
+  o.machs = "0.96";
+  o.duration = 0.036;
+  o.vf_range = {0.2, 0.8};
+  const std::vector<std::string> coarse = {
+      "grid.ni=48",        "grid.n_wake=8",      "grid.nj=8",   "grid.n_span=4",
+      "grid.n_outboard=4", "multigrid.levels=2", "solver.cfl=4"};
+  const auto listed = [&](const std::string& out, const std::vector<std::string>& extra) {
+    o.output = path(out);
+    o.overrides = coarse;
+    o.overrides.insert(o.overrides.end(), extra.begin(), extra.end());
+    sg::driver::run_rom(o);
+    std::ifstream in(path(out) + "/M0.960/rom.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    int n = 0;
+    for (std::size_t p = text.find("pulse_mode"); p != std::string::npos;
+         p = text.find("pulse_mode", p + 1))
+      ++n;
+    EXPECT_NE(text.find("unconverged_steady_starts"), std::string::npos) << text;
+    return n;
+  };
+  EXPECT_EQ(listed("short", {"solver.max_cycles=3"}), 4);
+  EXPECT_EQ(listed("full", {"solver.residual_drop=3"}), 0);
+}
+
+}  // namespace
