@@ -24,6 +24,7 @@ from pathlib import Path
 
 STYLE = {
     "transpiration": dict(color="tab:blue", marker="o", label="transpiration (grid never moves)"),
+    "transpiration2": dict(color="tab:purple", marker="v", label="second-order transpiration"),
     "moving-grid": dict(color="tab:red", marker="s", label="moving grid"),
     "reduced-order": dict(color="tab:green", marker="^", label="reduced-order model"),
 }

@@ -50,7 +50,9 @@ CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char
       "conditions table, one wall method or both");
   FlutterOptions& f = o.flutter;
   b->add_option("case", f.case_path, "case directory or file")->required();
-  b->add_option("--methods", o.methods, "transpiration, moving-grid or both (default both)");
+  b->add_option("--methods", o.methods,
+                "wall methods: both (transpiration and moving-grid, the default), or a "
+                "comma-separated list of transpiration, transpiration2 and moving-grid");
   b->add_option("--machs", o.machs,
                 "Mach numbers of the table to run, comma-separated (default: all)");
   b->add_option("--output,-o", f.output, "boundary directory (default results/boundary_<case>)");

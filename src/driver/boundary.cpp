@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -24,10 +25,25 @@ std::string cell(const std::optional<double>& v) {
   return v ? fmt::format("{:.4f}", *v) : std::string();
 }
 
+// "both" (the paper's pair), or a comma-separated list of wall methods, each once.
 std::vector<std::string> method_list(const std::string& m) {
   if (m == "both") return {"transpiration", "moving-grid"};
-  if (m == "transpiration" || m == "moving-grid") return {m};
-  input_error("--methods {}: expected transpiration, moving-grid or both", m);
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at <= m.size()) {
+    const std::size_t end = std::min(m.find(',', at), m.size());
+    const std::string one = m.substr(at, end - at);
+    if (one != "transpiration" && one != "transpiration2" && one != "moving-grid")
+      input_error(
+          "--methods {}: '{}' is not a wall method; expected both, or a comma-separated list of "
+          "transpiration, transpiration2 and moving-grid",
+          m, one);
+    if (std::find(out.begin(), out.end(), one) != out.end())
+      input_error("--methods {}: '{}' is given twice", m, one);
+    out.push_back(one);
+    at = end + 1;
+  }
+  return out;
 }
 
 const FlutterCondition* row_at(const std::vector<FlutterCondition>& t, double mach) {
@@ -61,9 +77,11 @@ std::optional<double> boundary_eta(const std::vector<BoundaryPoint>& points, int
   auto per_run = [&](const std::string& m) -> std::optional<double> {
     const auto& r = rate[m];
     if (r.second > 0) return r.first / r.second;
-    const std::string other = m == "moving-grid" ? "transpiration" : "moving-grid";
-    const auto& o = rate[other];
-    if (o.second > 0) return o.first / o.second * (m == "moving-grid" ? 2.0 : 0.5);
+    // A method not yet timed from another that is: a moving-grid run costs about twice a
+    // stationary-grid one (either order of wall).
+    auto cost = [](const std::string& me) { return me == "moving-grid" ? 2.0 : 1.0; };
+    for (const auto& [other, o] : rate)
+      if (o.second > 0) return o.first / o.second * cost(m) / cost(other);
     return std::nullopt;
   };
   const double runs_per_point = found > 0 ? double(found_runs) / found : 6.0;

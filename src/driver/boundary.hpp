@@ -19,7 +19,7 @@ namespace sg::driver {
 
 struct BoundaryOptions {
   FlutterOptions flutter;        // case, output, jobs, overrides, rerun, search options, executable
-  std::string methods = "both";  // transpiration, moving-grid or both
+  std::string methods = "both";  // both, or a comma-separated list of wall methods
   std::string machs;             // a subset of the table's Mach numbers, comma-separated
   std::string linear = "@data/agard445_flutter_sdpm_linear_computed.csv";
 };

@@ -44,6 +44,15 @@ TEST_F(CommandLine, BadCommandLinesExitWithStatus1) {
   EXPECT_EQ(status("flutter"), 1);
   EXPECT_EQ(status("run " + path("no_such_case")), 1);  // an InputError, as before
   EXPECT_NE(out_.find("stillgrid: error: "), std::string::npos) << out_;
+  // The boundary's wall methods, checked before anything is written.
+  const std::string agard = STILLGRID_SOURCE_DIR "/cases/agard445";
+  EXPECT_EQ(status("boundary " + agard + " --methods transpiration,slip -o " + path("b")), 1);
+  EXPECT_NE(out_.find("'slip' is not a wall method"), std::string::npos) << out_;
+  EXPECT_EQ(status("boundary " + agard +
+                   " --methods transpiration2,moving-grid,transpiration2 -o " + path("b")),
+            1);
+  EXPECT_NE(out_.find("'transpiration2' is given twice"), std::string::npos) << out_;
+  EXPECT_FALSE(std::ifstream(path("b")).good());
 }
 
 TEST_F(CommandLine, HelpIsNotAnError) {
