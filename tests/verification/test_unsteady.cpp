@@ -313,9 +313,11 @@ TEST(Transpiration2, RotationErrorIsSecondOrder) {
   // The rotation study of RotationAgainstExactRotation with the second-order wall (T.10–T.13):
   // (d·∇)q in the condition, the momentum balance of the displaced layer in the loads, d relative
   // to the trailing edge. The C_L error, first order for the first-order wall (observed order
-  // 1.10), becomes second order for NACA 0012: 1 + log2(e(1°)/e(0.5°)) is held to
+  // 1.10), grows as Δα² between 0.5° and 1° for NACA 0012: 1 + log2(e(1°)/e(0.5°)) is held to
   // kWallOrder ± kWallOrderBand (2.03 measured, docs/validation.md §2b), and at 0.25° the error is
-  // under a third of the first-order wall's (0.6 % against 4.7 %). Its coefficient is large: the
+  // under a third of the first-order wall's (0.6 % against 4.7 %). Below 0.5° a first-order part
+  // remains (−0.9 % at 0.125°), and the C_M error is first order at every Δα (§2b): this test
+  // guards the term's effect on C_L, not the wall's order. Its coefficient is large: the
   // nose moves by cΔα relative to the trailing edge, the nose radius of the 0012 is 0.016 c, and at
   // 1° the error is back to the first-order wall's. NACA 0004 (nose radius 0.0018 c) is printed,
   // not asserted: it is outside the range where the expansion holds at every Δα of the study.
