@@ -127,11 +127,20 @@ if(pybind11_FOUND)
   target_link_libraries(stillgrid_python PRIVATE sg_driver)
   target_compile_definitions(stillgrid_python PRIVATE STILLGRID_EXE="$<TARGET_FILE:stillgrid>")
   add_dependencies(stillgrid_python stillgrid)
+  # The package's .py files beside the module, each copied again whenever it changes (a copy
+  # after the module's link alone left an edited file stale until the C++ side was rebuilt).
   file(GLOB STILLGRID_PY_SOURCES CONFIGURE_DEPENDS python/stillgrid/*.py)
-  add_custom_command(TARGET stillgrid_python POST_BUILD
-                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${STILLGRID_PY_SOURCES}
-                             ${STILLGRID_PYTHON_DIR}
-                     COMMENT "Python package in ${CMAKE_BINARY_DIR}/python")
+  set(STILLGRID_PY_COPIES)
+  foreach(py ${STILLGRID_PY_SOURCES})
+    get_filename_component(name ${py} NAME)
+    add_custom_command(OUTPUT ${STILLGRID_PYTHON_DIR}/${name}
+                       COMMAND ${CMAKE_COMMAND} -E copy ${py} ${STILLGRID_PYTHON_DIR}/${name}
+                       DEPENDS ${py})
+    list(APPEND STILLGRID_PY_COPIES ${STILLGRID_PYTHON_DIR}/${name})
+  endforeach()
+  add_custom_target(stillgrid_python_files ALL DEPENDS ${STILLGRID_PY_COPIES}
+                    COMMENT "Python package in ${CMAKE_BINARY_DIR}/python")
+  add_dependencies(stillgrid_python_files stillgrid_python)
 else()
   message(STATUS "pybind11 not found: the Python module is not built")
 endif()

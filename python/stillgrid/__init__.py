@@ -104,8 +104,11 @@ def boundary(case, methods="both", machs=None, overrides=None, output=None, jobs
     """The flutter boundary over the case's conditions table, as ``stillgrid boundary`` runs it
     (an automatic search per Mach number and wall method; resumable; `jobs` and `launcher` as in
     flutter()). Returns boundary.json as a dict, with "exit_code". `machs`: a subset of the
-    table's Mach numbers."""
+    table's Mach numbers. `methods`: "both" (transpiration and moving-grid), or wall methods
+    (transpiration, transpiration2, moving-grid) as a list or a comma-separated string."""
     m = "" if machs is None else ",".join(f"{x:g}" for x in machs)
+    if not isinstance(methods, str):
+        methods = ",".join(methods)
     code = _core.run_boundary(str(case), methods, m, _overrides(overrides), output or "", jobs,
                               rerun, launcher or "")
     return _summary(output, "boundary", case, "boundary.json", code)

@@ -57,6 +57,10 @@ def test_wall_motion_of_the_wrong_shape(root):
 def test_boundary_and_rom_bad_input_is_an_input_error(root, tmp_path):
     with pytest.raises(stillgrid.InputError, match="methods"):
         stillgrid.boundary("cases/agard445", methods="sideways", output=str(tmp_path / "b"))
+    # A list of wall methods is joined as the command line takes it; the bad one is named.
+    with pytest.raises(stillgrid.InputError, match="'slip' is not a wall method"):
+        stillgrid.boundary("cases/agard445", methods=["transpiration2", "slip"],
+                           output=str(tmp_path / "b"))
     with pytest.raises(stillgrid.InputError, match="1.5"):
         stillgrid.rom("cases/agard445", machs=[1.5], output=str(tmp_path / "r"))
     # A launcher that is not there is named before any run starts.
