@@ -47,7 +47,7 @@ CLI::App* add_boundary_command(CLI::App& app, BoundaryOptions& o, int argc, char
   auto* b = app.add_subcommand(
       "boundary",
       "flutter boundary: the automatic flutter search at every Mach number of the case's "
-      "conditions table, one wall method or both");
+      "conditions table, for each of the wall methods given");
   FlutterOptions& f = o.flutter;
   b->add_option("case", f.case_path, "case directory or file")->required();
   b->add_option("--methods", o.methods,
