@@ -12,6 +12,7 @@
 #include "io/conditions.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
+#include "unsteady/wall_model.hpp"
 
 namespace sg::driver {
 
@@ -25,15 +26,17 @@ std::string cell(const std::optional<double>& v) {
   return v ? fmt::format("{:.4f}", *v) : std::string();
 }
 
-// "both" (the paper's pair), or a comma-separated list of wall methods, each once.
+// "both" (the paper's pair), or a comma-separated list of wall methods (their case-file names),
+// each once.
 std::vector<std::string> method_list(const std::string& m) {
   if (m == "both") return {"transpiration", "moving-grid"};
   std::vector<std::string> out;
-  std::size_t at = 0;
-  while (at <= m.size()) {
-    const std::size_t end = std::min(m.find(',', at), m.size());
-    const std::string one = m.substr(at, end - at);
-    if (one != "transpiration" && one != "transpiration2" && one != "moving-grid")
+  for (const std::string& one : comma_list(m)) {
+    bool known = false;
+    for (WallMethod w :
+         {WallMethod::Transpiration, WallMethod::Transpiration2, WallMethod::MovingGrid})
+      known = known || one == wall_method_name(w);
+    if (!known)
       input_error(
           "--methods {}: '{}' is not a wall method; expected both, or a comma-separated list of "
           "transpiration, transpiration2 and moving-grid",
@@ -41,7 +44,6 @@ std::vector<std::string> method_list(const std::string& m) {
     if (std::find(out.begin(), out.end(), one) != out.end())
       input_error("--methods {}: '{}' is given twice", m, one);
     out.push_back(one);
-    at = end + 1;
   }
   return out;
 }

@@ -67,16 +67,24 @@ std::string opt_str(const std::optional<double>& v, const char* spec) {
 
 }  // namespace
 
+std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', at);
+    out.push_back(trim(std::string_view(text).substr(
+        at, comma == std::string::npos ? std::string::npos : comma - at)));
+    if (comma == std::string::npos) return out;
+    at = comma + 1;
+  }
+}
+
 std::vector<double> parse_vf_list(const std::string& text) {
   const char* usage = "expected comma-separated positive speed indices, e.g. --vf 0.25,0.27,0.29";
   if (trim(text).empty()) input_error("--vf: empty list; {}", usage);
   std::vector<double> out;
   std::set<std::string> names;
-  std::size_t at = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', at);
-    const std::string tok = trim(std::string_view(text).substr(
-        at, comma == std::string::npos ? std::string::npos : comma - at));
+  for (const std::string& tok : comma_list(text)) {
     if (tok.empty()) input_error("--vf {}: empty entry; {}", text, usage);
     double v = 0;
     const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
@@ -87,8 +95,6 @@ std::vector<double> parse_vf_list(const std::string& text) {
       input_error("--vf {}: {} is given twice (V_f values must differ in the first 4 decimals)",
                   text, tok);
     out.push_back(v);
-    if (comma == std::string::npos) break;
-    at = comma + 1;
   }
   std::sort(out.begin(), out.end());
   return out;

@@ -53,6 +53,10 @@ int run_flutter(const FlutterOptions& o);
 
 // ---- pure logic --------------------------------------------------------------------------------
 
+// The entries of a comma-separated option value, each trimmed of blanks (empty entries kept, for
+// the caller to name).
+std::vector<std::string> comma_list(const std::string& text);
+
 // The --vf list: comma-separated positive numbers, no duplicates (also none that print the same
 // with %.4f, as they would share a directory); sorted ascending. InputError naming --vf otherwise.
 std::vector<double> parse_vf_list(const std::string& text);
