@@ -361,3 +361,96 @@ TEST(Transpiration2, RotationErrorIsSecondOrder) {
   EXPECT_NEAR(order, kWallOrder, kWallOrderBand);
   EXPECT_LT(std::abs(thick[0].second), 0.3 * std::abs(thick[0].first));
 }
+
+TEST(Transpiration2, WallPressureFollowsTheRotatedFlowAwayFromTheNose) {
+  // NACA 0012 rotated by 0.25° (d relative to the trailing edge), the test grid of the rotation
+  // study. The continued flow on the mean wall is the exact rotated flow carried back over d:
+  // p(P0) = p_turned(P0) − d·∇p_turned, ∂p/∂s by central differences along the wall and
+  // ∂p/∂n = ρ (q·t)(q·∂n/∂s). Over 0.1 < x < 0.95 the second-order wall's pressure follows it
+  // with under half the first-order wall's error (measured 0.3; 1 without the Taylor term, which
+  // is what the first-order wall is). Printed per face, with the nose, where it does not follow
+  // (docs/validation.md §2b), and the C_L and C_M errors at 0.125–0.5° of §2b's table.
+  const Grid base = gridgen::make_airfoil_cgrid(small_cgrid());
+  FlowParams fp;
+  fp.inf = freestream(0.5, 1.0, 0, fp.gas);
+  auto solve = [&](const FlowParams& f, const WallArrays* w, bool second_order) {
+    auto mg = std::make_unique<Multigrid>(base, "c", f, RkParams{}, MultigridParams{3, 2});
+    if (w) mg->set_wall_motion(w->area, w->vbn, w->centre);
+    if (w && second_order) set_wall_displacement(mg->fine(), w->disp, w->mean_centre);
+    SteadyParams sp;
+    sp.max_cycles = 600;
+    sp.residual_drop = 10;
+    ReferenceValues ref;
+    ref.moment_point = {0.25, 0, 0};
+    const SteadyResult r = run_steady(
+        mg->fine(), f, ref, sp, [&] { return mg->cycle(); }, nullptr);
+    EXPECT_GT(r.drop, 8);
+    return std::make_pair(std::move(mg), r.history.back().forces);
+  };
+  auto [m0, f0] = solve(fp, nullptr, false);
+  for (real deg : {0.125, 0.25, 0.5}) {
+    PrescribedMotion m;
+    m.omega = std::numbers::pi / 2;  // at t = 1: θ = Δα, θ̇ = 0
+    m.pitch_amp = deg * std::numbers::pi / 180;
+    const WallArrays w = transpiration_wall(base, m, 1.0);
+    FlowParams turned = fp;
+    turned.inf = freestream(0.5, 1.0 + deg, 0, fp.gas);
+    auto [mx, fx] = solve(turned, nullptr, false);
+    auto [m1, f1] = solve(fp, &w, false);
+    auto [m2, f2] = solve(fp, &w, true);
+    std::printf(
+        "%.3f deg: transpiration2 C_L error %+.4f, C_M error %+.4f of the increments "
+        "(C_M %+.3e); first-order wall %+.4f, %+.4f\n",
+        deg, (f2.CL - fx.CL) / (fx.CL - f0.CL), (f2.CM - fx.CM) / (fx.CM - f0.CM), f2.CM - fx.CM,
+        (f1.CL - fx.CL) / (fx.CL - f0.CL), (f1.CM - fx.CM) / (fx.CM - f0.CM));
+    if (deg != 0.25) continue;
+    const Level &l0 = m0->fine(), &lx = mx->fine(), &l1 = m1->fine(), &l2 = m2->fine();
+    real e1 = 0, e2 = 0;
+    for (std::size_t ip = 0; ip < l0.boundaries.size(); ++ip) {
+      if (l0.boundaries[ip].type != BcType::Wall) continue;
+      const FaceView& v = l0.boundaries[ip].view;
+      const int dn = side_dir(v.side);
+      const FlowBlock &b0 = l0.blocks[v.block], &bx = lx.blocks[v.block];
+      auto P = [&](const Level& lv, int f) {
+        return pressure(lv.blocks[v.block].W.at(v.interior(0, f, 1)), fp.gas);
+      };
+      auto xc = [&](int f) {
+        const Index3 c = b0.lay().cell(v.interior(0, f, 1));
+        return b0.geo.centre[b0.interior_index(c.i, c.j, c.k)];
+      };
+      auto normal = [&](int f) {
+        const Vec3 S = v.sign * b0.geo.face(dn, v.face(0, f));
+        return (1 / norm(S)) * S;
+      };
+      for (int f = 1; f + 1 < v.nm; ++f) {
+        const Vec3 dx = xc(f + 1) - xc(f - 1);
+        const real ds = norm(dx);
+        const Vec3 t = (1 / ds) * dx;
+        const State& s = bx.W.at(v.interior(0, f, 1));
+        const Vec3 q = (1 / s.density()) * s.momentum();
+        const real dpds = (P(lx, f + 1) - P(lx, f - 1)) / ds;
+        const real dpdn =
+            s.density() * dot(q, t) * dot(q, (1 / ds) * (normal(f + 1) - normal(f - 1)));
+        const Vec3 d = l2.motion[ip].disp[f];
+        const real expect = P(lx, f) - dot(d, t) * dpds - dot(d, normal(f)) * dpdn - P(l0, f);
+        const real got2 = P(l2, f) - P(l0, f), got1 = P(l1, f) - P(l0, f);
+        const Vec3 x = xc(f);
+        const real q2 = 0.5 * fp.inf.rho * dot(fp.inf.q, fp.inf.q);
+        std::printf(
+            "  face %2d x %+.4f y %+.4f: ΔCp transpiration2 %+.4f, continued flow %+.4f, "
+            "first-order wall %+.4f\n",
+            f, x.x, x.y, got2 / q2, expect / q2, got1 / q2);
+        if (x.x > 0.1 && x.x < 0.95) {
+          e1 += (got1 - expect) * (got1 - expect);
+          e2 += (got2 - expect) * (got2 - expect);
+        }
+      }
+    }
+    const real ratio = std::sqrt(e2 / e1);
+    std::printf(
+        "0.1 < x < 0.95: error of the wall pressure change, transpiration2 / first order "
+        "= %.3f\n",
+        ratio);
+    EXPECT_LT(ratio, 0.5);
+  }
+}
