@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -128,23 +129,28 @@ TEST(Transpiration, UniformFlowThroughPlungingWall) {
 
 namespace {
 
-// Steady loads (moments about the quarter chord) with the wall w (none: the grid's own wall),
-// first or second order (§7, §7b).
-Forces steady_forces(const Grid& g, const FlowParams& fp, const WallArrays* w,
-                     bool second_order = false) {
-  RkParams rk;
-  Multigrid mg(g, "c", fp, rk, {3, 2});
-  if (w) mg.set_wall_motion(w->area, w->vbn, w->centre);
-  if (w && second_order) set_wall_displacement(mg.fine(), w->disp, w->mean_centre);
+// The steady solution and its loads (moments about the quarter chord) with the wall w (none: the
+// grid's own wall), first or second order (§7, §7b).
+std::pair<std::unique_ptr<Multigrid>, Forces> steady_solution(const Grid& g, const FlowParams& fp,
+                                                              const WallArrays* w,
+                                                              bool second_order = false) {
+  auto mg = std::make_unique<Multigrid>(g, "c", fp, RkParams{}, MultigridParams{3, 2});
+  if (w) mg->set_wall_motion(w->area, w->vbn, w->centre);
+  if (w && second_order) set_wall_displacement(mg->fine(), w->disp, w->mean_centre);
   SteadyParams sp;
   sp.max_cycles = 400;
   sp.residual_drop = 10;
   ReferenceValues ref;
   ref.moment_point = {0.25, 0, 0};
   const SteadyResult r = run_steady(
-      mg.fine(), fp, ref, sp, [&] { return mg.cycle(); }, nullptr);
+      mg->fine(), fp, ref, sp, [&] { return mg->cycle(); }, nullptr);
   EXPECT_GT(r.drop, 8);
-  return r.history.back().forces;
+  return {std::move(mg), r.history.back().forces};
+}
+
+Forces steady_forces(const Grid& g, const FlowParams& fp, const WallArrays* w,
+                     bool second_order = false) {
+  return steady_solution(g, fp, w, second_order).second;
 }
 
 real steady_cl(const Grid& g, const FlowParams& fp, const WallArrays* w,
@@ -374,18 +380,7 @@ TEST(Transpiration2, WallPressureFollowsTheRotatedFlowAwayFromTheNose) {
   FlowParams fp;
   fp.inf = freestream(0.5, 1.0, 0, fp.gas);
   auto solve = [&](const FlowParams& f, const WallArrays* w, bool second_order) {
-    auto mg = std::make_unique<Multigrid>(base, "c", f, RkParams{}, MultigridParams{3, 2});
-    if (w) mg->set_wall_motion(w->area, w->vbn, w->centre);
-    if (w && second_order) set_wall_displacement(mg->fine(), w->disp, w->mean_centre);
-    SteadyParams sp;
-    sp.max_cycles = 600;
-    sp.residual_drop = 10;
-    ReferenceValues ref;
-    ref.moment_point = {0.25, 0, 0};
-    const SteadyResult r = run_steady(
-        mg->fine(), f, ref, sp, [&] { return mg->cycle(); }, nullptr);
-    EXPECT_GT(r.drop, 8);
-    return std::make_pair(std::move(mg), r.history.back().forces);
+    return steady_solution(base, f, w, second_order);
   };
   auto [m0, f0] = solve(fp, nullptr, false);
   for (real deg : {0.125, 0.25, 0.5}) {
