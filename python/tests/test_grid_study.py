@@ -48,3 +48,36 @@ def test_reads_rom_directories(tmp_path, capsys, monkeypatch):
     assert s["vf"]["order"] == pytest.approx(2.0, rel=1e-6)
     assert s["vf"]["extrapolated"] == pytest.approx(0.28, abs=1e-9)
     assert "extrapolated 0.2800" in capsys.readouterr().out
+
+
+def _family(root, mach, rows):
+    for name, cells, vf in rows:
+        d = root / name
+        (d / f"M{mach:.3f}" / "pulse_mode1").mkdir(parents=True)
+        (d / f"M{mach:.3f}" / "pulse_mode1" / "summary.json").write_text(json.dumps({"cells": cells}))
+        (d / "boundary.csv").write_text(
+            "mach,method,vf,freq_ratio,vf_experiment,freq_ratio_experiment\n"
+            f"{mach},reduced-order,{vf},0.37,0.31,0.367\n")
+    return ",".join(str(root / name) for name, _, _ in rows)
+
+
+def test_families_are_studied_and_plotted_together(tmp_path, monkeypatch):
+    pytest.importorskip("matplotlib")
+    a = _family(tmp_path, 0.96, (("a", 1000, 0.32), ("b", 8000, 0.29), ("c", 64000, 0.2825)))
+    b = _family(tmp_path, 0.678, (("d", 1000, 0.43), ("e", 8000, 0.44), ("f", 64000, 0.43)))
+    out, png = tmp_path / "study.json", tmp_path / "grid.png"
+    monkeypatch.setattr("sys.argv", ["x", "--family", f"transonic@0.96={a}",
+                                     "--family", f"subsonic@0.678={b}", "--line",
+                                     "paper@0.96=0.26", "--plot", str(png), "--json", str(out)])
+    gs.main()
+    s = json.loads(out.read_text())
+    assert s["transonic"]["vf"]["extrapolated"] == pytest.approx(0.28, abs=1e-9)
+    assert s["subsonic"]["vf"]["order"] is None  # not monotone
+    assert s["transonic"]["experiment"] == [0.31, 0.367]
+    assert png.stat().st_size > 10000
+
+
+def test_a_malformed_family_is_refused_by_name(monkeypatch):
+    monkeypatch.setattr("sys.argv", ["x", "--family", "no-mach-given"])
+    with pytest.raises(SystemExit, match="--family 'no-mach-given': expected LABEL@MACH="):
+        gs.main()
