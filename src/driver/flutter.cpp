@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "driver/signals.hpp"
 #include "driver/sweep.hpp"
 #include "io/config.hpp"
@@ -39,13 +40,6 @@ using Clock = std::chrono::steady_clock;
 // ---- pure logic --------------------------------------------------------------------------------
 
 namespace {
-
-std::string trim(std::string_view s) {
-  const auto a = s.find_first_not_of(" \t");
-  if (a == std::string_view::npos) return {};
-  const auto b = s.find_last_not_of(" \t");
-  return std::string(s.substr(a, b - a + 1));
-}
 
 std::optional<double> finite_number(const nlohmann::json& j, const char* key) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nullopt;
