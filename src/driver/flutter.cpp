@@ -205,7 +205,10 @@ ReuseAction reuse_action(double vf, const nlohmann::json& summary, bool has_chec
   return ReuseAction::Fresh;
 }
 
-FlutterPoint find_flutter_point(std::vector<FlutterRun> runs) {
+namespace {
+
+// The crossing of the deciding damping (the dominant response of ξ1) through zero.
+FlutterPoint find_crossing(std::vector<FlutterRun> runs) {
   std::erase_if(runs, [](const FlutterRun& r) { return !r.usable(); });
   std::sort(runs.begin(), runs.end(),
             [](const FlutterRun& a, const FlutterRun& b) { return a.vf < b.vf; });
@@ -272,6 +275,43 @@ FlutterPoint find_flutter_point(std::vector<FlutterRun> runs) {
   if (!p.other_crossings.empty())
     notes.push_back(fmt::format("{} sign changes of the damping in the sweep", cr.size()));
   for (std::size_t k = 0; k < notes.size(); ++k) p.note += (k ? "; " : "") + notes[k];
+  return p;
+}
+
+// A growing component of any generalised coordinate's response (the two poles each one's fit
+// keeps, `aeroelastic.modes` of the run) in a run that the deciding response calls stable, at a
+// frequency more than 10 % from the deciding one: another branch, which the decision does not
+// see (at M = 1.141 a mode-3 branch that the case's step damps, docs/validation.md §6). The
+// least damped such component over the runs, or nothing.
+std::string hidden_branch_note(const std::vector<FlutterRun>& runs) {
+  const FlutterRun* at = nullptr;
+  double zeta = 0, freq = 0;
+  int mode = 0;
+  for (const FlutterRun& r : runs) {
+    if (!r.usable() || !r.stable() || !r.freq_hz || !r.aeroelastic.contains("modes")) continue;
+    for (const auto& m : r.aeroelastic["modes"]) {
+      for (const auto* e : {&m, m.contains("second") ? &m["second"] : nullptr}) {
+        if (!e) continue;
+        const auto z = finite_number(*e, "zeta"), f = finite_number(*e, "freq_hz");
+        if (!z || !f || *z >= zeta || std::abs(*f - *r.freq_hz) <= 0.1 * *r.freq_hz) continue;
+        at = &r, zeta = *z, freq = *f, mode = m.value("mode", 0);
+      }
+    }
+  }
+  if (!at) return {};
+  return fmt::format(
+      "at V_f = {} the response of xi{} has a growing component at {:.1f} Hz (zeta = {:.4f}), "
+      "another branch than the xi1 response that decides ({:.1f} Hz): the sweep does not see it "
+      "(`stillgrid rom` gives the crossings of every branch)",
+      at->vf, mode, freq, zeta, *at->freq_hz);
+}
+
+}  // namespace
+
+FlutterPoint find_flutter_point(std::vector<FlutterRun> runs) {
+  FlutterPoint p = find_crossing(runs);
+  if (const std::string h = hidden_branch_note(runs); !h.empty())
+    p.note += (p.note.empty() ? "" : "; ") + h;
   return p;
 }
 

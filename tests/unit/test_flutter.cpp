@@ -177,6 +177,29 @@ TEST(FlutterPointTest, SeveralCrossingsTakeTheFirstFromTheStableSide) {
   EXPECT_NE(r.note.find("rises through zero"), std::string::npos);
 }
 
+TEST(FlutterPointTest, AGrowingComponentOfAnotherBranchIsNamed) {
+  // Both runs stable by ξ1 (1.2 Hz); at 0.3 ξ3 carries a growing 4.6 Hz component (M = 1.141's
+  // mode-3 branch at a fine step) and ξ2 a slightly growing one at the deciding frequency, which
+  // is the same branch seen in another coordinate and is not reported.
+  json a = summary_for(0.3, 0.02);
+  a["aeroelastic"]["modes"] = json::array({{{"mode", 1}, {"zeta", 0.02}, {"freq_hz", 1.2}},
+                                           {{"mode", 2}, {"zeta", -0.001}, {"freq_hz", 1.25}},
+                                           {{"mode", 3},
+                                            {"zeta", 0.02},
+                                            {"freq_hz", 1.2},
+                                            {"second", {{"zeta", -0.0009}, {"freq_hz", 4.6}}}}});
+  const FlutterPoint p = find_flutter_point({ok(0.2, 0.03), classify_run(0.3, 0, a)});
+  EXPECT_FALSE(p.vf);
+  EXPECT_NE(p.note.find("all runs stable"), std::string::npos) << p.note;
+  EXPECT_NE(p.note.find("at V_f = 0.3 the response of xi3 has a growing component at 4.6 Hz "
+                        "(zeta = -0.0009)"),
+            std::string::npos)
+      << p.note;
+  a["aeroelastic"]["modes"][2]["second"]["zeta"] = 0.001;  // damped: nothing to say
+  EXPECT_EQ(find_flutter_point({ok(0.2, 0.03), classify_run(0.3, 0, a)}).note.find("xi"),
+            std::string::npos);
+}
+
 TEST(FlutterPointTest, NoCrossingIsNullWithTheSide) {
   const FlutterPoint s = find_flutter_point({ok(0.2, 0.03), ok(0.3, 0.01)});
   EXPECT_FALSE(s.vf);
