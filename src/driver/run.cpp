@@ -25,6 +25,7 @@
 #include "par/comm.hpp"
 #include "solver/multigrid.hpp"
 #include "structure/identify.hpp"
+#include "structure/modal_integrator.hpp"
 
 namespace sg::driver {
 
@@ -192,6 +193,19 @@ nlohmann::json identify_response(const std::vector<StepRecord>& steps, int n_mod
   return r;
 }
 
+// Per structural mode of an aeroelastic run: the steps per period of its natural frequency and the
+// damping ratio that BDF2 adds to it at the run's step (structure::bdf2_numerical_damping).
+nlohmann::json step_damping(const AeroelasticSetup& ae, int n_modes) {
+  nlohmann::json list = nlohmann::json::array();
+  for (int m = 0; m < n_modes && m < int(ae.model.modes.size()); ++m) {
+    const double w = ae.model.modes[std::size_t(m)].omega();
+    list.push_back({{"mode", m + 1},
+                    {"steps_per_period", 2 * std::numbers::pi / (w * ae.dt_seconds)},
+                    {"zeta", structure::bdf2_numerical_damping(w * ae.dt_seconds)}});
+  }
+  return list;
+}
+
 // The unsteady stage of the session's case, from the steady flow or from `resume`; `save` writes
 // a checkpoint. Returns 0, or 128 + the signal that stopped it. An aeroelastic case's modal
 // structure moves the wall (the session's), with the step and the number of steps of its flutter
@@ -219,7 +233,18 @@ int run_unsteady(Session& session, const std::string& out, bool quiet, const Uns
         wall_method_name(up.method), c.aeroelastic.vf, c.aeroelastic.mass_ratio, ae->speed,
         ae->scales.rho, c.aeroelastic.n_modes, ae->dt_seconds, up.dt, ae->steps,
         c.aeroelastic.duration);
-  else if (!quiet)
+  if (!quiet && aero) {
+    // A branch near one of these frequencies with less aerodynamic damping than the step adds is
+    // hidden (docs/validation.md §6, M = 1.141).
+    std::string per, zeta;
+    for (const auto& e : step_damping(*ae, c.aeroelastic.n_modes)) {
+      per += fmt::format("{}{:.1f}", per.empty() ? "" : ", ", e["steps_per_period"].get<double>());
+      zeta += fmt::format("{}{:.2g}", zeta.empty() ? "" : ", ", e["zeta"].get<double>());
+    }
+    fmt::print("structure step: {} steps per period of modes 1-{}; BDF2 adds zeta = {}\n", per,
+               c.aeroelastic.n_modes, zeta);
+  }
+  if (!quiet && !aero)
     fmt::print(
         "unsteady: {} method, k = {}, {} steps per period (dt = {:.5g}), {} periods, "
         "at most {} inner cycles\n",
@@ -294,6 +319,7 @@ int run_unsteady(Session& session, const std::string& out, bool quiet, const Uns
     j["density"] = ae->scales.rho;
     j["dt_seconds"] = ae->dt_seconds;
     j["steps"] = r.steps.size();
+    j["step_damping"] = step_damping(*ae, a.n_modes);
     j["modes_source"] = a.modes;
     if (a.pulse_mode > 0)
       j["pulse"] = {{"mode", a.pulse_mode},

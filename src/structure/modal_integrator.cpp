@@ -1,6 +1,7 @@
 #include "structure/modal_integrator.hpp"
 
 #include <cmath>
+#include <complex>
 
 #include "core/error.hpp"
 
@@ -27,6 +28,13 @@ ModeValue bdf_mode_step(const ModeParams& p, const Bdf2Weights& w, double dt, Mo
   const double c = alpha + 2 * p.zeta * p.omega;
   const double det = alpha * c + p.omega * p.omega;
   return {(r1 * c + r2) / det, (alpha * r2 - p.omega * p.omega * r1) / det};
+}
+
+double bdf2_numerical_damping(double omega_dt) {
+  const std::complex<double> ih(0, omega_dt);
+  const std::complex<double> z = (2.0 + std::sqrt(1.0 + 2.0 * ih)) / (3.0 - 2.0 * ih);
+  const std::complex<double> s = std::log(z);  // s Δt
+  return -s.real() / std::abs(s);
 }
 
 ModalIntegrator::ModalIntegrator(std::vector<ModeParams> modes) : modes_(std::move(modes)) {

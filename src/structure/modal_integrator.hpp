@@ -51,6 +51,12 @@ struct ModeValue {
 ModeValue bdf_mode_step(const ModeParams& p, const Bdf2Weights& w, double dt, ModeValue now,
                         ModeValue prev, double q);
 
+// The damping ratio that constant-step BDF2 adds to an undamped oscillator of ω at the step Δt:
+// the principal root of (3 − 2iωΔt) z² − 4z + 1 = 0 as z = exp(sΔt), ζ = −Re s/|s|; about
+// (ωΔt)³/4 for small ωΔt (7e-4 at 44 steps per period, 0.028 at 11). A flutter branch whose
+// aerodynamic damping is smaller than this at its frequency is hidden by the step.
+double bdf2_numerical_damping(double omega_dt);
+
 class ModalIntegrator {
  public:
   explicit ModalIntegrator(std::vector<ModeParams> modes);

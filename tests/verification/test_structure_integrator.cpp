@@ -57,6 +57,35 @@ TEST(StructureIntegrator, FreeVibrationFrequencyAndDamping) {
   }
 }
 
+// The damping a run reports that the step adds (bdf2_numerical_damping) is what the integrator
+// does to an undamped mode: measured on the free vibration at the steps per period of the AGARD
+// modes at the case's step (11–44) and at 4× that step.
+TEST(StructureIntegrator, NumericalDampingOfAnUndampedModeIsWhatTheRunReports) {
+  const double f = 48.4, omega = 2 * kPi * f;
+  for (double steps_per_cycle : {11.0, 16.0, 44.0, 64.0}) {
+    const double dt = 1 / (f * steps_per_cycle);
+    ModalIntegrator integ({{omega, 0.0, 1.0}});
+    integ.set_initial(0, {{0.0}, {1.0}});
+    std::vector<double> x;
+    for (int n = 0; n < int(8 * steps_per_cycle) + 40; ++n) {
+      integ.begin_step(dt);
+      integ.solve({0.0});
+      integ.accept();
+      if (n >= 40) x.push_back(integ.state().xi[0]);
+    }
+    const double measured = identify_modes(x, dt, {1, false, 0.4}).at(0).zeta;
+    const double reported = bdf2_numerical_damping(omega * dt);
+    const double theta = omega * dt;
+    std::printf("  %4.0f steps/cycle: zeta %.6f measured, %.6f reported, theta^3/4 = %.6f\n",
+                steps_per_cycle, measured, reported, theta * theta * theta / 4);
+    EXPECT_NEAR(reported, measured, 1e-6 + 1e-4 * measured);
+    EXPECT_GT(reported, 0);
+  }
+  EXPECT_NEAR(bdf2_numerical_damping(2 * kPi / 44), 7.0e-4, 0.2e-4);
+  EXPECT_NEAR(bdf2_numerical_damping(2 * kPi / 11), 0.028, 0.001);
+  EXPECT_NEAR(bdf2_numerical_damping(1e-3) / (1e-9 / 4), 1, 1e-3);  // (ωΔt)³/4
+}
+
 // ξ'' + 2ζωξ' + ω²ξ = (F/m) sin Ωt, ξ(0) = ξ'(0) = 0: exact ξ and ξ'.
 struct Forced {
   double omega = 2 * kPi * 5, zeta = 0.05, Omega = 2 * kPi * 3, F = 2, m = 0.5;
