@@ -91,11 +91,19 @@ def read_point(directory, mach, method, continuous=False):
         if r.get("vf_continuous") is None:
             sys.exit(f"{path}: the model has no continuous-time crossing (vf_continuous is null)")
         return float(r["vf_continuous"]), float(r["freq_ratio_continuous"])
+    row = read_row(directory, mach, method)
+    if not row or not row["vf"]:
+        sys.exit(f"{directory}/boundary.csv: no {method} point at M = {mach}")
+    return float(row["vf"]), float(row["freq_ratio"])
+
+
+def read_row(directory, mach, method):
+    """The row of boundary.csv for this Mach number and method, or None."""
     with open(os.path.join(directory, "boundary.csv")) as fh:
         for row in csv.DictReader(fh):
-            if abs(float(row["mach"]) - mach) < 5e-4 and row["method"] == method and row["vf"]:
-                return float(row["vf"]), float(row["freq_ratio"])
-    sys.exit(f"{directory}/boundary.csv: no {method} point at M = {mach}")
+            if abs(float(row["mach"]) - mach) < 5e-4 and row["method"] == method:
+                return row
+    return None
 
 
 def read_cells(directory, mach):
@@ -119,11 +127,9 @@ def family_study(dirs, mach, method, continuous=False):
 
 def read_experiment(directory, mach, method):
     """(V_f, ω_f/ω_α) of the experiment from boundary.csv, or None where it has none."""
-    with open(os.path.join(directory, "boundary.csv")) as fh:
-        for row in csv.DictReader(fh):
-            if abs(float(row["mach"]) - mach) < 5e-4 and row["method"] == method:
-                if row.get("vf_experiment"):
-                    return float(row["vf_experiment"]), float(row["freq_ratio_experiment"])
+    row = read_row(directory, mach, method)
+    if row and row.get("vf_experiment"):
+        return float(row["vf_experiment"]), float(row["freq_ratio_experiment"])
     return None
 
 
@@ -221,9 +227,12 @@ def main():
     if a.dirs:
         families = [("", family_study(a.dirs, a.mach, a.method, bool(a.continuous)))]
     elif a.family:
+        parsed = [parse_labelled(text, "--family") for text in a.family]
+        unknown = set(a.continuous) - {label for label, _, _ in parsed} - {"all"}
+        if unknown:
+            sys.exit(f"--continuous {sorted(unknown)[0]!r}: no --family has that label")
         families = []
-        for text in a.family:
-            label, mach, rest = parse_labelled(text, "--family")
+        for label, mach, rest in parsed:
             cont = label in a.continuous or "all" in a.continuous
             families.append((label, family_study(rest.split(","), mach, a.method, cont)))
     else:
@@ -241,8 +250,8 @@ def main():
         plot([(label or f"M = {r['mach']}", r) for label, r in families], lines, a.plot)
     if a.json:
         with open(a.json, "w") as fh:
-            json.dump(families[0][1] if len(families) == 1 else
-                      {label: r for label, r in families}, fh, indent=1)
+            json.dump(families[0][1] if a.dirs else {label: r for label, r in families}, fh,
+                      indent=1)
 
 
 if __name__ == "__main__":

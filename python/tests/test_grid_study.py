@@ -81,3 +81,20 @@ def test_a_malformed_family_is_refused_by_name(monkeypatch):
     monkeypatch.setattr("sys.argv", ["x", "--family", "no-mach-given"])
     with pytest.raises(SystemExit, match="--family 'no-mach-given': expected LABEL@MACH="):
         gs.main()
+
+
+def test_continuous_takes_the_models_crossing_and_names_an_unknown_label(tmp_path, monkeypatch):
+    a = _family(tmp_path, 1.141, (("a", 1000, 0.90), ("b", 8000, 0.95), ("c", 64000, 0.94)))
+    for name, vf in (("a", 0.32), ("b", 0.29), ("c", 0.2825)):  # the BDF2 points above differ
+        (tmp_path / name / "M1.141" / "rom.json").write_text(
+            json.dumps({"vf_continuous": vf, "freq_ratio_continuous": 1.4}))
+    out = tmp_path / "study.json"
+    monkeypatch.setattr("sys.argv", ["x", "--family", f"one@1.141={a}", "--continuous", "one",
+                                     "--json", str(out)])
+    gs.main()
+    s = json.loads(out.read_text())["one"]
+    assert s["vf"]["extrapolated"] == pytest.approx(0.28, abs=1e-9)
+    assert s["method"] == "reduced-order (continuous time)"
+    monkeypatch.setattr("sys.argv", ["x", "--family", f"one@1.141={a}", "--continuous", "two"])
+    with pytest.raises(SystemExit, match="--continuous 'two': no --family has that label"):
+        gs.main()
