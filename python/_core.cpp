@@ -240,26 +240,31 @@ PYBIND11_MODULE(_core, m) {
             const std::vector<sg::SurfacePoint> pts = s.surface();
             const std::vector<sg::WallFaceLoad> loads = s.face_loads();
             std::vector<Vec3> x, n, f;
-            py::array_t<double> cp(py::ssize_t(pts.size())), area(py::ssize_t(pts.size()));
+            const auto n_faces = py::ssize_t(pts.size());
+            py::array_t<double> cp(n_faces), entropy(n_faces), area(n_faces);
             auto c = cp.mutable_unchecked<1>();
+            auto e = entropy.mutable_unchecked<1>();
             auto a = area.mutable_unchecked<1>();
             for (std::size_t i = 0; i < pts.size(); ++i) {
               x.push_back(pts[i].x);
               n.push_back(pts[i].normal);
               f.push_back(loads[i].force);
               c(i) = pts[i].cp;
+              e(i) = pts[i].entropy;
               a(i) = loads[i].area;
             }
             py::dict d;
             d["centres"] = to_array(x);
             d["normals"] = to_array(n);
             d["cp"] = cp;
+            d["entropy"] = entropy;
             d["areas"] = area;
             d["forces"] = to_array(f);
             return d;
           },
-          "Per wall face: centres, unit normals into the fluid, cp, areas and the pressure "
-          "forces -(p - p_inf) S (flow units).")
+          "Per wall face: centres, unit normals into the fluid, cp, entropy error "
+          "(p/p_inf)(rho_inf/rho)^gamma - 1, areas and the pressure forces -(p - p_inf) S "
+          "(flow units).")
       .def(
           "generalised_forces",
           [](const Session& s, const std::vector<Array>& shapes) {

@@ -16,7 +16,8 @@ import os
 import sys
 
 
-def load(run, patch):
+def load(run, patch, field="Cp"):
+    """(x, z, ny, field) of the faces of `patch` in RUN/surface.csv."""
     path = os.path.join(run, "surface.csv")
     try:
         with open(path, newline="") as fh:
@@ -25,7 +26,26 @@ def load(run, patch):
         sys.exit(f"{path}: {e.strerror}")
     if not rows:
         sys.exit(f"{path}: no faces of patch '{patch}'")
-    return [(float(r["x"]), float(r["z"]), float(r["ny"]), float(r["Cp"])) for r in rows]
+    if field not in rows[0]:
+        sys.exit(f"{path}: no column '{field}' (written by an older stillgrid?)")
+    return [(float(r["x"]), float(r["z"]), float(r["ny"]), float(r[field])) for r in rows]
+
+
+def fractions(faces, span):
+    """Per face (x, z, ...): its chord fraction, (x − x_min)/(x_max − x_min) of the faces at its
+    span station (z to 1e-4), and its span fraction z / span."""
+    stations = {}
+    for x, z, *_ in faces:
+        lo, hi = stations.get(round(z, 4), (x, x))
+        stations[round(z, 4)] = (min(lo, x), max(hi, x))
+    out = []
+    for x, z, *_ in faces:
+        lo, hi = stations[round(z, 4)]
+        out.append(((x - lo) / max(hi - lo, 1e-12), z / span))
+    return out, len(stations)
+
+
+CHORD_BANDS = ((0, 0.05), (0.05, 0.3), (0.3, 0.7), (0.7, 0.95), (0.95, 1.01))
 
 
 def main():
@@ -40,16 +60,11 @@ def main():
     if len(fa) != len(fb) or any(abs(p[0] - q[0]) > 1e-6 or abs(p[1] - q[1]) > 1e-6
                                  for p, q in zip(fa, fb)):
         sys.exit(f"{a.run_a} and {a.run_b}: not the same wall faces (another grid?)")
-    stations = {}
-    for x, z, _, _ in fa:
-        lo, hi = stations.get(round(z, 4), (x, x))
-        stations[round(z, 4)] = (min(lo, x), max(hi, x))
-    faces = []
-    for (x, z, ny, cp), (_, _, _, cq) in zip(fa, fb):
-        lo, hi = stations[round(z, 4)]
-        faces.append(((x - lo) / max(hi - lo, 1e-12), z / a.span, ny, cp, cq, cq - cp))
+    where, n_stations = fractions(fa, a.span)
+    faces = [(c, sp, ny, cp, cq, cq - cp)
+             for (c, sp), (_, _, ny, cp), (_, _, _, cq) in zip(where, fa, fb)]
     total = sum(abs(f[5]) for f in faces) or 1.0
-    print(f"{len(faces)} faces, {len(stations)} span stations; largest |dCp| "
+    print(f"{len(faces)} faces, {n_stations} span stations; largest |dCp| "
           f"{max(abs(f[5]) for f in faces):.4f}")
     print("| band | faces | share of the sum of abs(dCp) | mean abs(dCp) |")
     print("|---|---:|---:|---:|")
@@ -60,7 +75,7 @@ def main():
             s = sum(abs(f[5]) for f in sel)
             print(f"| {name} | {len(sel)} | {s / total:.2f} | {s / len(sel):.4f} |")
 
-    for lo, hi in ((0, 0.05), (0.05, 0.3), (0.3, 0.7), (0.7, 0.95), (0.95, 1.01)):
+    for lo, hi in CHORD_BANDS:
         band(f"chord {lo:.2f}-{min(hi, 1):.2f}", lambda f, lo=lo, hi=hi: lo <= f[0] < hi)
     for lo, hi in ((0, 0.5), (0.5, 0.8), (0.8, 0.95), (0.95, 1.01)):
         band(f"span {lo:.2f}-{min(hi, 1):.2f}", lambda f, lo=lo, hi=hi: lo <= f[1] < hi)

@@ -39,3 +39,40 @@ def test_another_grid_is_refused(tmp_path, monkeypatch):
     monkeypatch.setattr("sys.argv", ["x", a, str(tmp_path / "b")])
     with pytest.raises(SystemExit, match="not the same wall faces"):
         cs.main()
+
+
+ws_spec = importlib.util.spec_from_file_location("wall_entropy", ROOT / "scripts" / "wall_entropy.py")
+ws = importlib.util.module_from_spec(ws_spec)
+ws_spec.loader.exec_module(ws)
+
+
+def _entropy_run(directory, faces):
+    """faces: (x, ny, entropy) at one span station."""
+    directory.mkdir()
+    lines = ["x,y,z,nx,ny,nz,Cp,entropy,patch"]
+    lines += [f"{x},0,0,0,{ny},0,0,{e},wing" for x, ny, e in faces]
+    (directory / "surface.csv").write_text("\n".join(lines) + "\n")
+    return str(directory)
+
+
+def test_wall_entropy_averages_each_band_and_surface_across_grids(tmp_path, capsys, monkeypatch):
+    coarse = _entropy_run(tmp_path / "c", [(0, 1, 0.02), (0.5, 1, 0.01), (1, 1, 0.01),
+                                           (0.5, -1, 0.004)])
+    fine = _entropy_run(tmp_path / "f", [(0, 1, 0.01), (0.02, 1, 0.006), (0.4, 1, 0.005),
+                                         (0.6, 1, 0.003), (1, 1, 0.002), (0.5, -1, 0.002)])
+    monkeypatch.setattr("sys.argv", ["x", coarse, fine, "--labels", "coarse,fine"])
+    ws.main()
+    out = capsys.readouterr().out
+    assert "| upper | 0.00-0.05 | +2.00e-02 | +8.00e-03 |" in out
+    assert "| upper | 0.30-0.70 | +1.00e-02 | +4.00e-03 |" in out
+    assert "| lower | 0.30-0.70 | +4.00e-03 | +2.00e-03 |" in out
+    assert "| lower | 0.00-0.05 | – | – |" in out
+
+
+def test_wall_entropy_needs_the_column(tmp_path, monkeypatch):
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "surface.csv").write_text("x,y,z,nx,ny,nz,Cp,patch\n0,0,0,0,1,0,0.1,wing\n")
+    monkeypatch.setattr("sys.argv", ["x", str(old)])
+    with pytest.raises(SystemExit, match="no column 'entropy'"):
+        ws.main()

@@ -16,10 +16,10 @@ void write_history_csv(const std::string& path, const std::vector<CycleRecord>& 
 }
 
 void write_surface_csv(const std::string& path, const std::vector<SurfacePoint>& pts) {
-  std::string s = "x,y,z,nx,ny,nz,Cp,patch\n";
+  std::string s = "x,y,z,nx,ny,nz,Cp,entropy,patch\n";
   for (const auto& p : pts)
-    s += fmt::format("{:.10f},{:.10f},{:.10f},{:.8f},{:.8f},{:.8f},{:.10f},{}\n", p.x.x, p.x.y,
-                     p.x.z, p.normal.x, p.normal.y, p.normal.z, p.cp, p.patch);
+    s += fmt::format("{:.10f},{:.10f},{:.10f},{:.8f},{:.8f},{:.8f},{:.10f},{:.4e},{}\n", p.x.x,
+                     p.x.y, p.x.z, p.normal.x, p.normal.y, p.normal.z, p.cp, p.entropy, p.patch);
   write_file_atomic(path, s);
 }
 

@@ -11,11 +11,11 @@ namespace sg {
 
 namespace {
 
-// Calls f(dF, S, p, centre, patch) for every face of wall patch ip: dF the load on the body, S
+// Calls f(dF, S, w, centre, patch) for every face of wall patch ip: dF the load on the body, S
 // the face area vector into the fluid (the grid face, or on a transpiration wall the displaced
-// normal on the mean face area, docs/theory.md §7), p the first interior cell's pressure, from
-// its state (the loads need no fill_ghosts before them, and a state just restored from a
-// checkpoint gives the same loads). dF = −(p − p∞) S, or on the second-order wall the momentum
+// normal on the mean face area, docs/theory.md §7), w the first interior cell's state, whose
+// pressure the loads take (they need no fill_ghosts before them, and a state just restored from
+// a checkpoint gives the same loads). dF = −(p − p∞) S, or on the second-order wall the momentum
 // balance (T.11, §7b).
 template <class F>
 void each_face(const Level& lv, int ip, const FlowParams& fp, F&& f) {
@@ -45,7 +45,7 @@ void each_face(const Level& lv, int ip, const FlowParams& fp, F&& f) {
         const real flux = w.density() * (norm(S0) * (vb - mo.vbn[fi]) + dot(qf, S0 - norm(S0) * n));
         dF = -(p - fp.inf.p) * S0 - flux * qf;
       }
-      f(dF, S, p, bf.centre[fi], bf.name);
+      f(dF, S, w, bf.centre[fi], bf.name);
     }
 }
 
@@ -58,7 +58,7 @@ std::vector<int> wall_patches(const Level& lv) {
   return w;
 }
 
-// Per wall face, in the order of the wall patches: item(dF, S, p, centre) gathered from the
+// Per wall face, in the order of the wall patches: item(dF, S, w, centre) gathered from the
 // ranks that own the patches.
 template <class T, class F>
 std::vector<T> gather_wall_faces(const Level& lv, const FlowParams& fp, F&& item) {
@@ -67,8 +67,8 @@ std::vector<T> gather_wall_faces(const Level& lv, const FlowParams& fp, F&& item
       int(walls.size()), [&](int w) { return lv.patch_owner(walls[w]); },
       [&](int w) {
         std::vector<T> out;
-        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3 S, real p, Vec3 x, auto&) {
-          out.push_back(item(dF, S, p, x));
+        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3 S, const State& s, Vec3 x, auto&) {
+          out.push_back(item(dF, S, s, x));
         });
         return out;
       });
@@ -87,7 +87,7 @@ Forces integrate_forces(const Level& lv, const FlowParams& fp, const ReferenceVa
       int(walls.size()), [&](int w) { return lv.patch_owner(walls[w]); }, Load{},
       [&](int w) {
         Load l;
-        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3, real, Vec3 x, auto&) {
+        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3, const State&, Vec3 x, auto&) {
           l.force += dF;
           l.moment += cross(x - ref.moment_point, dF);
         });
@@ -125,7 +125,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
       [&](int w) {
         std::vector<real> Q(phi.size(), 0.0);
         std::size_t f = first[w];
-        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3, real, Vec3, auto&) {
+        each_face(lv, walls[w], fp, [&](Vec3 dF, Vec3, const State&, Vec3, auto&) {
           for (std::size_t i = 0; i < phi.size(); ++i) Q[i] += dot(dF, phi[i][f]);
           ++f;
         });
@@ -137,7 +137,7 @@ std::vector<real> generalised_forces(const Level& lv, const FlowParams& fp,
 }
 
 std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp) {
-  return gather_wall_faces<WallFaceLoad>(lv, fp, [](Vec3 dF, Vec3 S, real, Vec3) {
+  return gather_wall_faces<WallFaceLoad>(lv, fp, [](Vec3 dF, Vec3 S, const State&, Vec3) {
     return WallFaceLoad{dF, norm(S)};
   });
 }
@@ -145,11 +145,13 @@ std::vector<WallFaceLoad> wall_face_loads(const Level& lv, const FlowParams& fp)
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   struct Point {
     Vec3 x, normal;
-    real cp;
+    real cp, entropy;
   };
   const std::vector<Point> pts =
-      gather_wall_faces<Point>(lv, fp, [&](Vec3, Vec3 S, real p, Vec3 x) {
-        return Point{x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf)};
+      gather_wall_faces<Point>(lv, fp, [&](Vec3, Vec3 S, const State& w, Vec3 x) {
+        const real p = pressure(w, fp.gas);
+        return Point{x, (1 / norm(S)) * S, pressure_coefficient(p, fp.inf),
+                     entropy_error(p, w.density(), fp)};
       });
   // The patch names are every rank's (the boundaries are).
   std::vector<SurfacePoint> out;
@@ -157,7 +159,7 @@ std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   for (int ip : wall_patches(lv))
     for (int f = 0; f < lv.boundaries[ip].view.count(); ++f) {
       const Point& q = pts[out.size()];
-      out.push_back({q.x, q.normal, q.cp, lv.boundaries[ip].name});
+      out.push_back({q.x, q.normal, q.cp, q.entropy, lv.boundaries[ip].name});
     }
   return out;
 }

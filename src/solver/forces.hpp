@@ -39,6 +39,7 @@ struct SurfacePoint {
   Vec3 x;       // face centre
   Vec3 normal;  // unit normal into the fluid
   real cp = 0;
+  real entropy = 0;  // entropy_error of the first interior cell
   std::string patch;
 };
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp);
@@ -48,6 +49,13 @@ std::vector<Vec3> wall_face_centres(const Level& lv);
 // Cp = (p − p∞)/(½ ρ∞ |q∞|²).
 inline real pressure_coefficient(real p, const Primitive& inf) {
   return (p - inf.p) / (0.5 * inf.rho * dot(inf.q, inf.q));
+}
+
+// (p/p∞)(ρ∞/ρ)^γ − 1: zero in isentropic flow from the free stream, so at a wall ahead of any
+// shock it is the entropy the scheme's dissipation has made (Euler grid studies use it as the
+// error measure of a smooth solution).
+inline real entropy_error(real p, real rho, const FlowParams& fp) {
+  return p / fp.inf.p * std::pow(fp.inf.rho / rho, fp.gas.gamma) - 1;
 }
 
 }  // namespace sg

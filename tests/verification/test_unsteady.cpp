@@ -4,7 +4,9 @@
 // and in the rotation angle (transpiration vs rotated grid).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <numbers>
@@ -313,6 +315,41 @@ TEST(Loads, GeneralisedForcesOfRigidFieldsAreForceAndMoment) {
   EXPECT_NEAR(Q[0], f.force.y, 1e-13);
   EXPECT_NEAR(Q[1], f.moment.z, 1e-13);
   EXPECT_GT(std::abs(f.force.y), 1e-3);
+}
+
+TEST(Loads, WallEntropyIsTheSchemesAndFallsWithTheFirstCell) {
+  // surface.csv's entropy error (p/p∞)(ρ∞/ρ)^γ − 1 of the first cells: zero for the free stream,
+  // positive at the wall of a converged subsonic solution (the flow is isentropic, so all of it
+  // is the scheme's), and set by the first cell's height: halving it on the same section cuts
+  // the mean over 5–30 % of the chord (docs/validation.md §5 measured ×0.57 on the AGARD wing).
+  FlowParams fp;
+  fp.inf = freestream(0.5, 1.25, 0, fp.gas);
+  const real p = 2 * fp.inf.p, rho = fp.inf.rho * std::pow(2.0, 1 / fp.gas.gamma);
+  EXPECT_NEAR(entropy_error(fp.inf.p, fp.inf.rho, fp), 0, 1e-15);
+  EXPECT_NEAR(entropy_error(p, rho, fp), 0, 1e-14);  // isentropic compression
+  auto mean_entropy = [&](real wall_spacing) {
+    gridgen::CGridSpec spec = small_cgrid();
+    spec.wall_spacing = wall_spacing;
+    const auto sol = steady_solution(gridgen::make_airfoil_cgrid(spec), fp, nullptr);
+    real sum = 0, lowest = 1;
+    int n = 0;
+    for (const SurfacePoint& s : wall_surface(sol.first->fine(), fp))
+      if (s.x.x >= 0.05 && s.x.x <= 0.3) {
+        sum += s.entropy;
+        lowest = std::min(lowest, s.entropy);
+        ++n;
+      }
+    EXPECT_GT(n, 8);
+    EXPECT_GT(lowest, 0);
+    return sum / n;
+  };
+  const real coarse = mean_entropy(4.0 / (16 * 16)), fine = mean_entropy(2.0 / (16 * 16));
+  std::printf(
+      "mean wall entropy error over x = 0.05-0.3: %.3e (first cell 0.0156 c), %.3e "
+      "(0.0078 c); ratio %.2f\n",
+      coarse, fine, fine / coarse);
+  EXPECT_GT(coarse, 1e-4);
+  EXPECT_LT(fine, 0.8 * coarse);
 }
 
 TEST(Transpiration2, RotationErrorIsSecondOrder) {
