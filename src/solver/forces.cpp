@@ -159,7 +159,7 @@ std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp) {
   for (int ip : wall_patches(lv))
     for (int f = 0; f < lv.boundaries[ip].view.count(); ++f) {
       const Point& q = pts[out.size()];
-      out.push_back({q.x, q.normal, q.cp, q.entropy, lv.boundaries[ip].name});
+      out.push_back({q.x, q.normal, q.cp, lv.boundaries[ip].name, q.entropy});
     }
   return out;
 }

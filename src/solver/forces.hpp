@@ -39,8 +39,8 @@ struct SurfacePoint {
   Vec3 x;       // face centre
   Vec3 normal;  // unit normal into the fluid
   real cp = 0;
-  real entropy = 0;  // entropy_error of the first interior cell
   std::string patch;
+  real entropy = 0;  // entropy_error of the first interior cell (not in checkpoints)
 };
 std::vector<SurfacePoint> wall_surface(const Level& lv, const FlowParams& fp);
 // The centres of the wall faces alone, in the same order (no flow state needed).
