@@ -80,3 +80,10 @@ def test_wall_entropy_needs_the_column(tmp_path, monkeypatch):
     monkeypatch.setattr("sys.argv", ["x", old])
     with pytest.raises(SystemExit, match="no column 'entropy'"):
         ws.main()
+
+
+def test_wall_entropy_wants_one_label_per_run(tmp_path, monkeypatch):
+    run = _entropy_run(tmp_path / "r", [(0, 1, 0.01), (1, 1, 0.002)])
+    monkeypatch.setattr("sys.argv", ["x", run, "--labels", "a,b"])
+    with pytest.raises(SystemExit, match="2 labels for 1 runs"):
+        ws.main()
