@@ -17,9 +17,10 @@ namespace sg::gridgen {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kNearField = 0.25;   // root chords from the chord line kept exactly similar
-constexpr double kBlendWidths = 3.0;  // Gaussian widths from the near field to the far field
-constexpr double kThinning = 1.0;     // root chords over which the thinning shift decays
+constexpr double kNearField = 0.25;      // root chords from the chord line kept exactly similar
+constexpr double kBlendWidths = 3.0;     // Gaussian widths from the near field to the far field
+constexpr double kThinning = 1.0;        // root chords over which the thinning shift decays
+constexpr double kSpanRelaxFrom = 0.25;  // of the far-field distance: where span_relax begins
 
 double sweep_tip_le_x(const WingSpec& s) {
   // Quarter-chord line: x_qc(z) = ¼ c_root + z tan Λ, so x_le(tip) = ¼ (c_root − c_tip) + b tan Λ.
@@ -48,6 +49,17 @@ double planform_blend(double d, double farfield) {
   const double width = (farfield - kNearField) / kBlendWidths;
   const double u = (d - kNearField) / width, floor = std::exp(-kBlendWidths * kBlendWidths);
   return std::max(0.0, (std::exp(-u * u) - floor) / (1 - floor));
+}
+
+// Weight of the wing's spanwise nodes at a node at distance d (root chords) from the chord
+// segment (span_relax): 1 up to kSpanRelaxFrom of the far-field distance, then a cosine to 0 at
+// the far field, so that it changes little from cell to cell even where they are long (the
+// wake's last cells span chords).
+double span_blend(double d, double farfield) {
+  const double d0 = kSpanRelaxFrom * farfield;
+  if (d <= d0) return 1.0;
+  if (d >= farfield) return 0.0;
+  return 0.5 * (1 + std::cos(kPi * (d - d0) / (farfield - d0)));
 }
 
 double chord_segment_distance(double x, double y) {
@@ -288,7 +300,7 @@ Grid make_wing_grid(const WingSpec& spec) {
   // the wall) and the planform blend.
   const std::size_t np = std::size_t(l.ni + 1) * (l.nj + 1);
   std::vector<Point2> G(np), shift(np);
-  std::vector<double> blend(np);
+  std::vector<double> blend(np), blend_span(np);
   for (int j = 0; j <= l.nj; ++j)
     for (int i = 0; i <= l.ni; ++i) {
       const std::size_t n = std::size_t(i) + std::size_t(l.ni + 1) * j;
@@ -297,10 +309,16 @@ Grid make_wing_grid(const WingSpec& spec) {
       const double delta = dist(p, w) / kThinning;
       const double thin = delta < 1 ? (1 - delta) * (1 - delta) : 0.0;
       shift[n] = {thin * (x_sheet[i] - w.x), thin * -w.y};
-      blend[n] = planform_blend(chord_segment_distance(p.x, p.y), spec.farfield);
+      const double d = chord_segment_distance(p.x, p.y);
+      blend[n] = planform_blend(d, spec.farfield);
+      blend_span[n] = span_blend(d, spec.farfield);
     }
 
   const std::vector<double> z = span_nodes(spec, l);
+  // span_relax: the far field's nodes, uniform from the root to the outboard far field.
+  std::vector<double> z_far = z;
+  if (spec.span_relax)
+    for (int k = 1; k < l.nk; ++k) z_far[k] = z[l.nk] * k / l.nk;
   const std::vector<double> s = thickness_scale(l, z);
   const double cr = spec.root_chord;
 
@@ -320,7 +338,9 @@ Grid make_wing_grid(const WingSpec& spec) {
         if (s[k] < 1) p = {p.x + (1 - s[k]) * shift[n].x, p.y + (1 - s[k]) * shift[n].y};
         if (j == 0 && s[k] == 0) p = {x_sheet[i], 0.0};  // the sheet: exactly the chord line
         const double b = blend[n], c_b = b * chord + (1 - b);
-        blk.node(i, j, k) = {cr * (x_le * b + c_b * p.x), cr * (c_b * p.y), z[k]};
+        const double bz = blend_span[n];
+        const double zn = spec.span_relax && bz < 1 ? z[k] + (1 - bz) * (z_far[k] - z[k]) : z[k];
+        blk.node(i, j, k) = {cr * (x_le * b + c_b * p.x), cr * (c_b * p.y), zn};
       }
     // Bit-exact mirror symmetry: the upper half is the mirror image of the lower half, so that
     // the wake-cut and tip-sheet nodes coincide bit for bit (and +0, never −0, on the axis).
@@ -400,8 +420,8 @@ WingGridQuality measure_wing_grid(const Grid& grid, const WingSpec& spec) {
     }
   }
   const int k1 = std::min(l.k_close + 2, nk);
-  q.outboard_ratio = (b.node(0, 0, k1).z - b.node(0, 0, k1 - 1).z) /
-                     (b.node(0, 0, k1 - 1).z - b.node(0, 0, k1 - 2).z);
+  q.outboard_ratio = (b.node(l.i_le, 0, k1).z - b.node(l.i_le, 0, k1 - 1).z) /
+                     (b.node(l.i_le, 0, k1 - 1).z - b.node(l.i_le, 0, k1 - 2).z);
   return q;
 }
 

@@ -36,6 +36,12 @@
 // Spanwise nodes: Vinokur's stretching from the uniform spacing at the root to tip_spacing at
 // z_tip, the closure uniform at tip_spacing, beyond the tip geometric from tip_spacing, the ratio
 // chosen so that the outboard far field lies span_farfield root chords beyond the closed tip.
+// These are the spanwise nodes of every k plane, unless span_relax: then a node at distance d
+// from the chord segment has z = z_wing(k) + (1 − b)(z_far(k) − z_wing(k)), z_far uniform from
+// the root to the outboard far field and b = 1 up to d = ¼ farfield, then ½(1 + cos) to 0 at
+// the far field. Everything within 5 root chords of the wing (the default far field) keeps its
+// nodes bit for bit; the far field loses the tip's thin cells, which are flat there under Δx, Δy
+// of metres (the multigrid mode of refinement 4, docs/performance.md).
 // Symmetric sections only (the sheet is the chord plane); mirror symmetry y → −y is bit-exact.
 #pragma once
 #include <optional>
@@ -65,11 +71,14 @@ struct WingSpec {
   int n_tip_closure = 4;   // spanwise cells over which the tip section closes to zero thickness
   int n_outboard = 8;      // spanwise cells from the closed tip to the outboard far field
   double farfield = 20.0;  // section far field (C and exit planes), root chords (>= 20)
-  double span_farfield = 10.0;     // outboard far field beyond the tip, root chords (>= 10)
-  double wall_spacing = 0.0;       // first-cell height in local chords; 0 = 4 / n_normal²
-  double wake_aspect = 0.0;        // of the section grid (CGridSpec::wake_aspect)
-  double tip_spacing = 0.0;        // spanwise cell size at the tip in m (the last wing cell and the
-                                   // first closure cell); 0 = ¼ semispan / n_span
+  double span_farfield = 10.0;  // outboard far field beyond the tip, root chords (>= 10)
+  double wall_spacing = 0.0;    // first-cell height in local chords; 0 = 4 / n_normal²
+  double wake_aspect = 0.0;     // of the section grid (CGridSpec::wake_aspect)
+  double tip_spacing = 0.0;     // spanwise cell size at the tip in m (the last wing cell and the
+                                // first closure cell); 0 = ¼ semispan / n_span
+  bool span_relax = false;      // far from the wing, the spanwise nodes blend to a uniform
+                                // distribution (root to the outboard far field): no thin tip cells
+                                // at the far field
   int smoothing_iterations = 300;  // elliptic sweeps of the 2D section grid (CGridSpec)
 };
 

@@ -74,6 +74,7 @@ gridgen::WingSpec wing_spec(const GridConfig& g) {
   spec.farfield = g.farfield;
   spec.span_farfield = g.span_farfield;
   spec.tip_spacing = g.tip_spacing;
+  spec.span_relax = g.span_relax;
   spec.wall_spacing = g.wall_spacing;
   spec.wake_aspect = g.wake_aspect;
   if (g.smoothing >= 0) spec.smoothing_iterations = g.smoothing;

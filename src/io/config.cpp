@@ -213,6 +213,7 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
     s.read("refinement", g.refinement, 0, 4);
     s.read("span_farfield", g.span_farfield, 10.0, 1e4);
     s.read("tip_spacing", g.tip_spacing, 0.0, 1e6);
+    s.read("span_relax", g.span_relax);
   }
   s.read("file", g.file);
   s.read("sub_blocks", g.sub_blocks, 0, 1 << 16);

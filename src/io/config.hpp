@@ -39,6 +39,7 @@ struct GridConfig {
   int n_span = 16, n_tip_closure = 4, n_outboard = 8, refinement = 0;
   double span_farfield = 10;  // root chords beyond the tip
   double tip_spacing = 0;     // m, spanwise cell at the tip (WingSpec::tip_spacing); 0 = automatic
+  bool span_relax = false;    // spanwise nodes relaxed away from the wing (WingSpec::span_relax)
   // grid files
   std::string file;
   std::vector<BcSpec> bc;

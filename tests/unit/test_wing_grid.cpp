@@ -32,6 +32,16 @@ const Grid& default_grid() {
   return g;
 }
 
+// The default grid with the far field's spanwise nodes relaxed (WingSpec::span_relax).
+const Grid& relaxed_grid() {
+  static const Grid g = [] {
+    WingSpec s;
+    s.span_relax = true;
+    return make_wing_grid(s);
+  }();
+  return g;
+}
+
 // A small grid for the operator tests (fewer cells, same topology).
 WingSpec small_spec() {
   return sg::testing::small_wing();
@@ -124,7 +134,7 @@ TEST(WingGrid, CellVolumesPositiveAndMetricsClosed) {
 }
 
 TEST(WingGrid, CutAndSheetNodesCoincideBitForBit) {
-  for (const Grid* g : {&default_grid()}) {
+  for (const Grid* g : {&default_grid(), &relaxed_grid()}) {
     const Block& b = g->blocks[0];
     int checked = 0;
     for (const auto& c : g->connections) {
@@ -227,6 +237,52 @@ TEST(WingGrid, SpanwiseCellsReportedAndEvenedOutByMoreCells) {
   EXPECT_LT(qf.largest_span_cell, 0.5 * q.largest_span_cell);
   EXPECT_LT(qf.max_span_growth, 1.1);
   EXPECT_GE(qf.max_span_growth, 1.0);
+}
+
+// span_relax keeps every node within a quarter of the far-field distance of the wing (the wing,
+// the closure, the sheet, the near wake) bit for bit, keeps the root and the outboard far field
+// planes, and leaves no spanwise cell on the section's far-field faces thinner than the mean
+// spanwise cell by more than 10 % (the unrelaxed grid carries the tip cell, 0.0159 m, out to them:
+// cells flat under in-plane sizes of metres, where a multigrid mode grew on refinement 4;
+// docs/performance.md).
+TEST(WingGrid, SpanRelaxThickensTheFarFieldCellsAndKeepsTheWing) {
+  const WingSpec s;
+  const WingLayout l = wing_layout(s);
+  const Block &a = default_grid().blocks[0], &b = relaxed_grid().blocks[0];
+  int kept = 0, far = 0;
+  for (int k = 0; k <= l.nk; ++k)
+    for (int j = 0; j <= l.nj; ++j)
+      for (int i = 0; i <= l.ni; ++i) {
+        const Vec3 p = a.node(i, j, k), q = b.node(i, j, k);
+        ASSERT_EQ(bits(p.x), bits(q.x));
+        ASSERT_EQ(bits(p.y), bits(q.y));
+        const double px = p.x / s.root_chord, py = p.y / s.root_chord;
+        const double d = std::hypot(px < 0 ? px : std::max(px - 1, 0.0), py);  // approximate
+        if (d < 0.2 * s.farfield) {
+          ASSERT_EQ(bits(p.z), bits(q.z)) << i << " " << j << " " << k;
+          ++kept;
+        }
+        if (k == 0) {
+          EXPECT_EQ(q.z, 0.0);
+        }
+        if (k == l.nk) {
+          EXPECT_EQ(bits(q.z), bits(p.z));
+        }
+      }
+  const double mean = a.node(0, 0, l.nk).z / l.nk;
+  for (int k = 0; k < l.nk; ++k)
+    for (int j = 0; j <= l.nj; ++j)
+      for (int i = 0; i <= l.ni; ++i)
+        if (i == 0 || i == l.ni || j == l.nj) {
+          EXPECT_GE(b.node(i, j, k + 1).z - b.node(i, j, k).z, 0.9 * mean) << i << " " << j;
+          ++far;
+        }
+  EXPECT_LT(a.node(0, l.nj, l.k_close).z - a.node(0, l.nj, l.k_close - 1).z, 0.1 * mean);
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(far, 0);
+  const WingGridQuality q = measure_wing_grid(relaxed_grid(), s);
+  EXPECT_GT(q.min_volume, 0);
+  EXPECT_EQ(q.tip_spacing, measure_wing_grid(default_grid(), s).tip_spacing);
 }
 
 TEST(WingGrid, FarFieldAtLeastTenRootChordsAway) {
