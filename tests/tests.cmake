@@ -48,6 +48,7 @@ sg_test(unit test_flutter_search.cpp sg_driver)
 sg_test(unit test_conditions.cpp sg_io)
 sg_test(verification test_rom.cpp sg_structure)
 sg_test(regression test_rom_pulse.cpp sg_driver)
+sg_uses_executable(test_rom_pulse)
 # Distributed runs under mpirun (built with MPI only; `make`'s dependency step installs Open MPI).
 if(MPI_CXX_FOUND)
   sg_test(regression test_mpi.cpp sg_io)

@@ -128,6 +128,7 @@ int run_rom(const RomOptions& o) {
     int mode = 0;  // 0: the steady start
     std::string dir, key, start;
     std::vector<std::string> sets;
+    bool restart = false;  // stopped by a signal before: goes on from its checkpoint
   };
   std::vector<PulseJob> todo;
   auto job_of = [&](double mach, int j) {
@@ -150,21 +151,33 @@ int run_rom(const RomOptions& o) {
     return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key && s.is_object() &&
            s.contains(p.mode > 0 ? "aeroelastic" : "steady_only") && !s.contains("stopped");
   };
+  // A run stopped by a signal (its record is written when it starts) goes on from its
+  // checkpoint, so a stopped route loses only the work since each run's last checkpoint.
+  auto stopped_before = [&](const PulseJob& p) {
+    const nlohmann::json rec = read_json(p.dir + "/rom_run.json");
+    const nlohmann::json s = read_json(p.dir + "/summary.json");
+    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key && s.is_object() &&
+           s.value("stopped", "diverged") != "diverged" &&
+           std::filesystem::exists(p.dir + "/checkpoint.bin");
+  };
   std::vector<PulseJob> pulses;
   for (double mach : machs) {
     prepare_output_dir(fmt::format("{}/M{:.3f}", dir, mach));
-    bool any = false;
+    bool fresh = false;  // a pulse run that needs the steady start
     for (int j = 1; j <= n; ++j) {
       PulseJob p = job_of(mach, j);
       if (done_before(p)) {
         fmt::print("[M={:.3f} mode {}/{}] reused {}\n", mach, j, n, p.dir);
         --runs_total;
       } else {
+        p.restart = stopped_before(p);
+        fresh = fresh || !p.restart;
         pulses.push_back(std::move(p));
-        any = true;
       }
     }
-    if (any && !done_before(job_of(mach, 0))) todo.push_back(job_of(mach, 0));
+    PulseJob st = job_of(mach, 0);
+    st.restart = stopped_before(st);
+    if (fresh && !done_before(st)) todo.push_back(std::move(st));
   }
   const std::size_t steady_jobs = todo.size();
   todo.insert(todo.end(), pulses.begin(), pulses.end());
@@ -186,27 +199,35 @@ int run_rom(const RomOptions& o) {
     const PulseJob& p = todo[k];
     const double eta =
         runs_done > 0 ? run_seconds / runs_done / jobs * (runs_total - runs_done) : NAN;
+    const char* how = p.restart ? " (restarted from its checkpoint)" : "";
     if (p.mode > 0)
-      fmt::print("[M={:.3f} mode {}/{}] pulse run in {} (elapsed {}, about {} left)\n", p.mach,
-                 p.mode, n, p.dir, clock_text(elapsed()), clock_text(eta));
+      fmt::print("[M={:.3f} mode {}/{}] pulse run in {}{} (elapsed {}, about {} left)\n", p.mach,
+                 p.mode, n, p.dir, how, clock_text(elapsed()), clock_text(eta));
     else
-      fmt::print("[M={:.3f}] steady start in {} (elapsed {})\n", p.mach, p.dir,
+      fmt::print("[M={:.3f}] steady start in {}{} (elapsed {})\n", p.mach, p.dir, how,
                  clock_text(elapsed()));
     std::fflush(stdout);
     RunOptions ro;
     ro.case_path = o.case_path;
     ro.overrides = p.sets;
-    ro.output = p.dir;
+    (p.restart ? ro.restart : ro.output) = p.dir;
     ro.quiet = true;
-    ro.steady_start = p.start;
+    if (!p.restart) ro.steady_start = p.start;
     ro.steady_only = p.mode == 0;
+    if (!p.restart) {
+      // The record first, so that a run stopped by a signal is known to be this one; a stale
+      // summary must not pass for its result.
+      prepare_output_dir(p.dir);
+      std::error_code ec;
+      std::filesystem::remove(p.dir + "/summary.json", ec);
+      write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");
+    }
     if (jobs == 1 && launch.empty()) return run_case(ro);
     // A child process of this one runs it (the solver's state is per process), or execs the
     // launcher, its output to the run's stdout.log and stderr.log.
     std::vector<std::string> args = launch;
     if (!args.empty()) {
-      prepare_output_dir(p.dir);
-      args.insert(args.end(), {"--output", ro.output});
+      args.insert(args.end(), {p.restart ? "--restart" : "--output", p.dir});
       for (const auto& s : ro.overrides) args.insert(args.end(), {"--set", s});
       if (ro.steady_only) args.push_back("--steady-only");
       if (!ro.steady_start.empty()) args.insert(args.end(), {"--steady-start", ro.steady_start});
@@ -219,8 +240,9 @@ int run_rom(const RomOptions& o) {
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
     if (pid == 0) prctl(PR_SET_PDEATHSIG, SIGTERM);  // a pulse run does not outlive `rom`
     if (pid == 0 && !args.empty()) {
-      const int out = ::open(out_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = ::open(err_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int mode = O_WRONLY | O_CREAT | (p.restart ? O_APPEND : O_TRUNC);
+      const int out = ::open(out_log.c_str(), mode, 0644);
+      const int err = ::open(err_log.c_str(), mode, 0644);
       if (out >= 0) dup2(out, 1);
       if (err >= 0) dup2(err, 2);
       execv(av[0], av.data());
@@ -241,16 +263,17 @@ int run_rom(const RomOptions& o) {
     running.emplace_back(pid, k);
     return -1;
   };
+  auto stop = [&](int code) {
+    for (const auto& r : running) ::kill(r.first, SIGTERM);
+    for (const auto& r : running) ::waitpid(r.first, nullptr, 0);
+    fmt::print(stderr,
+               "stillgrid: rom stopped; finished pulse runs are kept and stopped ones go on "
+               "from their checkpoints: resume with the same command\n");
+    return code;
+  };
   auto finish = [&](std::size_t k, int code, double seconds) {
     const PulseJob& p = todo[k];
-    if (code >= 128) {
-      for (const auto& r : running) ::kill(r.first, SIGTERM);
-      for (const auto& r : running) ::waitpid(r.first, nullptr, 0);
-      fmt::print(stderr,
-                 "stillgrid: rom stopped; finished pulse runs are kept: resume with the same "
-                 "command\n");
-      return code;
-    }
+    if (code >= 128) return stop(code);
     // A steady start short of its residual drop (exit code 2) is one the pulse runs would
     // have made themselves; the identification below names it.
     if (code != 0 && !(p.mode == 0 && code == 2))
@@ -261,14 +284,17 @@ int run_rom(const RomOptions& o) {
       run_seconds += seconds;
       ++runs_done;
     }
-    write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");
     return 0;
   };
   std::vector<std::chrono::steady_clock::time_point> began(todo.size());
+  // SIGINT / SIGTERM: passed on to the pulse runs in processes of their own, which stop with a
+  // checkpoint; `rom` waits for them (a run in this process stops by itself).
+  SweepSignals signals;
+  bool forwarded = false;
   // The steady starts first, then the pulse runs that start from them.
   for (const std::size_t end : {steady_jobs, todo.size()})
-    while (next < end || !running.empty()) {
-      while (next < end && int(running.size()) < jobs) {
+    while ((next < end && !SweepSignals::signal()) || !running.empty()) {
+      while (next < end && int(running.size()) < jobs && !SweepSignals::signal()) {
         began[next] = std::chrono::steady_clock::now();
         const int code = start(next);
         if (code >= 0) {  // ran in this process
@@ -279,9 +305,13 @@ int run_rom(const RomOptions& o) {
         ++next;
       }
       if (running.empty()) continue;
+      if (const int sig = SweepSignals::signal(); sig && !forwarded) {
+        for (const auto& r : running) ::kill(r.first, sig);
+        forwarded = true;
+      }
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, 0);
-      if (pid < 0) continue;
+      if (pid < 0) continue;  // EINTR: a signal, passed on above
       const auto it = std::find_if(running.begin(), running.end(),
                                    [&](const auto& r) { return r.first == pid; });
       if (it == running.end()) continue;
@@ -292,6 +322,7 @@ int run_rom(const RomOptions& o) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - began[k]).count();
       if (const int c = finish(k, code, t)) return c;
     }
+  if (const int sig = SweepSignals::signal()) return stop(128 + sig);
 
   for (std::size_t im = 0; im < machs.size(); ++im) {
     const double mach = machs[im];

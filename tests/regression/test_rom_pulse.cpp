@@ -6,15 +6,23 @@
 // take 3 cycles and 0.2–0.5 orders, and the test fails.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "../support/outputs.hpp"
 #include "../support/scratch.hpp"
 #include "driver/rom.hpp"
 #include "driver/run.hpp"
+#include "io/checkpoint.hpp"
 
 namespace {
 
@@ -156,6 +164,94 @@ TEST_F(RomPulseRun, APulseRunFromTheSharedSteadyStartIsTheSameBits) {
   other.steady_start = path("own");
   const std::string late = sg::testing::error_of([&] { sg::driver::run_case(other); });
   EXPECT_NE(late.find("after physical step 7"), std::string::npos) << late;
+}
+
+// `stillgrid rom` as a child process (one thread per run, two runs at a time), output to `log`.
+pid_t start_rom(const std::string& out, const std::string& log) {
+  std::vector<std::string> args = {STILLGRID_EXE,
+                                   "rom",
+                                   STILLGRID_SOURCE_DIR "/cases/agard445",
+                                   "--machs",
+                                   "0.96",
+                                   "--range",
+                                   "0.2,0.8",
+                                   "--duration",
+                                   "0.1",
+                                   "-j",
+                                   "2",
+                                   "--output",
+                                   out};
+  for (const auto& s : kCoarse) args.insert(args.end(), {"--set", s});
+  for (const char* s :
+       {"solver.residual_drop=3", "output.checkpoint_every=20", "output.cgns=false"})
+    args.insert(args.end(), {"--set", s});
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    setenv("OMP_NUM_THREADS", "1", 1);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
+  // SIGTERM to `rom` while its pulse runs march: it passes the signal on, waits for them to stop
+  // with their checkpoints, and exits 143; the same command then restarts them from those
+  // checkpoints (not from scratch) and gives the route of one that was never stopped, to the
+  // bit. Before, the stopped runs were run again from their start (an hour each on the finest
+  // grids), and `rom` did not wait for them.
+  const std::string ref = path("ref"), out = path("stopped");
+  ASSERT_EQ(wait_exit(start_rom(ref, path("ref.log"))), 0)
+      << sg::testing::read_text(path("ref.log"));
+  const pid_t pid = start_rom(out, path("first.log"));
+  const std::string ck = out + "/M0.960/pulse_mode1/checkpoint.bin";
+  bool marching = false;
+  for (int n = 0; n < 60000 && !marching; ++n) {
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, WNOHANG), 0) << "rom ended before the signal:\n"
+                                                 << sg::testing::read_text(path("first.log"));
+    if (std::filesystem::exists(ck)) {
+      try {
+        const sg::Checkpoint c = sg::read_checkpoint(ck);
+        marching = c.unsteady && c.state.step >= 2;
+      } catch (const std::exception&) {  // replaced while read
+      }
+    }
+    if (!marching) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(marching);
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_exit(pid), 143) << sg::testing::read_text(path("first.log"));
+  const auto stopped = sg::testing::run_summary(out + "/M0.960/pulse_mode1");
+  EXPECT_EQ(stopped.value("stopped", ""), "SIGTERM") << stopped.dump(1);
+
+  ASSERT_EQ(wait_exit(start_rom(out, path("second.log"))), 0)
+      << sg::testing::read_text(path("second.log"));
+  const std::string second = sg::testing::read_text(path("second.log"));
+  EXPECT_NE(second.find("pulse_mode1 (restarted from its checkpoint)"), std::string::npos)
+      << second;
+  EXPECT_EQ(sg::testing::csv_rows(ref + "/boundary.csv"),
+            sg::testing::csv_rows(out + "/boundary.csv"));
+  for (int j = 1; j <= 4; ++j) {
+    const std::string d = "/M0.960/pulse_mode" + std::to_string(j);
+    EXPECT_EQ(sg::testing::run_summary(ref + d).dump(1), sg::testing::run_summary(out + d).dump(1))
+        << d;
+    const auto a = sg::testing::csv_rows(ref + d + "/history.csv");
+    EXPECT_GT(a.size(), 50u);
+    EXPECT_EQ(a, sg::testing::csv_rows(out + d + "/history.csv")) << d;
+  }
 }
 
 }  // namespace
