@@ -27,6 +27,7 @@
 #include "io/conditions.hpp"
 #include "io/config.hpp"
 #include "io/files.hpp"
+#include "par/dispatch.hpp"
 #include "structure/rom.hpp"
 
 namespace sg::driver {
@@ -182,6 +183,11 @@ int run_rom(const RomOptions& o) {
   const std::size_t steady_jobs = todo.size();
   todo.insert(todo.end(), pulses.begin(), pulses.end());
   const int jobs = std::max(1, o.jobs);
+  // The steady starts run before any pulse run: fewer of them than slots share the slots'
+  // threads (the steady stage gives the same bits on any number of threads).
+  const int steady_threads =
+      par::threads() *
+      std::max(1, jobs / std::max(1, int(std::min<std::size_t>(steady_jobs, jobs))));
   // With a launcher each pulse run is `<launcher> stillgrid run ...` (mpirun -np 4: distributed),
   // the executable by its real path.
   std::vector<std::string> launch;
@@ -239,6 +245,10 @@ int run_rom(const RomOptions& o) {
     const pid_t pid = fork();
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
     if (pid == 0) prctl(PR_SET_PDEATHSIG, SIGTERM);  // a pulse run does not outlive `rom`
+    if (pid == 0 && p.mode == 0) {
+      par::set_threads(steady_threads);
+      setenv("OMP_NUM_THREADS", std::to_string(steady_threads).c_str(), 1);  // a launcher's
+    }
     if (pid == 0 && !args.empty()) {
       const int mode = O_WRONLY | O_CREAT | (p.restart ? O_APPEND : O_TRUNC);
       const int out = ::open(out_log.c_str(), mode, 0644);

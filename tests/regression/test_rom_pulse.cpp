@@ -23,6 +23,7 @@
 #include "driver/rom.hpp"
 #include "driver/run.hpp"
 #include "io/checkpoint.hpp"
+#include "par/dispatch.hpp"
 
 namespace {
 
@@ -211,10 +212,27 @@ TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
   // with their checkpoints, and exits 143; the same command then restarts them from those
   // checkpoints (not from scratch) and gives the route of one that was never stopped, to the
   // bit. Before, the stopped runs were run again from their start (an hour each on the finest
-  // grids), and `rom` did not wait for them.
+  // grids), and `rom` did not wait for them. The steady start, alone before the pulse runs, has
+  // the threads of both slots, and the route is the one of `rom -j 1` on one thread.
   const std::string ref = path("ref"), out = path("stopped");
   ASSERT_EQ(wait_exit(start_rom(ref, path("ref.log"))), 0)
       << sg::testing::read_text(path("ref.log"));
+  EXPECT_EQ(sg::testing::run_summary(ref + "/M0.960/steady").value("threads", 0), 2);
+  sg::driver::RomOptions o;
+  o.case_path = STILLGRID_SOURCE_DIR "/cases/agard445";
+  o.machs = "0.96";
+  o.vf_range = {0.2, 0.8};
+  o.duration = 0.1;
+  o.overrides = kCoarse;
+  o.overrides.insert(o.overrides.end(),
+                     {"solver.residual_drop=3", "output.checkpoint_every=20", "output.cgns=false"});
+  o.output = path("serial");
+  const int threads = sg::par::threads();
+  sg::par::set_threads(1);
+  ASSERT_EQ(sg::driver::run_rom(o), 0);
+  sg::par::set_threads(threads);
+  EXPECT_EQ(sg::testing::csv_rows(ref + "/boundary.csv"),
+            sg::testing::csv_rows(path("serial") + "/boundary.csv"));
   const pid_t pid = start_rom(out, path("first.log"));
   const std::string ck = out + "/M0.960/pulse_mode1/checkpoint.bin";
   bool marching = false;
