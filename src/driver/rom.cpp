@@ -244,7 +244,12 @@ int run_rom(const RomOptions& o) {
     const std::string out_log = p.dir + "/stdout.log", err_log = p.dir + "/stderr.log";
     const pid_t pid = fork();
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
-    if (pid == 0) prctl(PR_SET_PDEATHSIG, SIGTERM);  // a pulse run does not outlive `rom`
+    // In a process group of its own, so that a Ctrl-C on the terminal reaches only `rom`, which
+    // passes it on once; and it does not outlive `rom`.
+    if (pid == 0) {
+      setpgid(0, 0);
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+    }
     if (pid == 0 && p.mode == 0) {
       par::set_threads(steady_threads);
       setenv("OMP_NUM_THREADS", std::to_string(steady_threads).c_str(), 1);  // a launcher's
@@ -270,11 +275,15 @@ int run_rom(const RomOptions& o) {
       std::fflush(nullptr);
       _exit(code);
     }
+    setpgid(pid, pid);  // also here, against the race with a first kill()
     running.emplace_back(pid, k);
     return -1;
   };
+  bool forwarded = false;  // the runs were sent a signal (a second one would end them at once)
   auto stop = [&](int code) {
-    for (const auto& r : running) ::kill(r.first, SIGTERM);
+    if (!forwarded)
+      for (const auto& r : running) ::kill(r.first, SIGTERM);
+    forwarded = true;
     for (const auto& r : running) ::waitpid(r.first, nullptr, 0);
     fmt::print(stderr,
                "stillgrid: rom stopped; finished pulse runs are kept and stopped ones go on "
@@ -300,7 +309,6 @@ int run_rom(const RomOptions& o) {
   // SIGINT / SIGTERM: passed on to the pulse runs in processes of their own, which stop with a
   // checkpoint; `rom` waits for them (a run in this process stops by itself).
   SweepSignals signals;
-  bool forwarded = false;
   // The steady starts first, then the pulse runs that start from them.
   for (const std::size_t end : {steady_jobs, todo.size()})
     while ((next < end && !SweepSignals::signal()) || !running.empty()) {

@@ -6,7 +6,6 @@
 // take 3 cycles and 0.2–0.5 orders, and the test fails.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../support/child.hpp"
 #include "../support/outputs.hpp"
 #include "../support/scratch.hpp"
 #include "driver/rom.hpp"
@@ -169,43 +169,20 @@ TEST_F(RomPulseRun, APulseRunFromTheSharedSteadyStartIsTheSameBits) {
 
 // `stillgrid rom` as a child process (one thread per run, two runs at a time), output to `log`.
 pid_t start_rom(const std::string& out, const std::string& log) {
-  std::vector<std::string> args = {STILLGRID_EXE,
-                                   "rom",
-                                   STILLGRID_SOURCE_DIR "/cases/agard445",
-                                   "--machs",
-                                   "0.96",
-                                   "--range",
-                                   "0.2,0.8",
-                                   "--duration",
-                                   "0.1",
-                                   "-j",
-                                   "2",
-                                   "--output",
-                                   out};
+  std::vector<std::string> args = {"rom",        STILLGRID_SOURCE_DIR "/cases/agard445",
+                                   "--machs",    "0.96",
+                                   "--range",    "0.2,0.8",
+                                   "--duration", "0.1",
+                                   "-j",         "2",
+                                   "--output",   out};
   for (const auto& s : kCoarse) args.insert(args.end(), {"--set", s});
   for (const char* s :
        {"solver.residual_drop=3", "output.checkpoint_every=20", "output.cgns=false"})
     args.insert(args.end(), {"--set", s});
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 1);
-    dup2(fd, 2);
-    setenv("OMP_NUM_THREADS", "1", 1);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
+  return sg::testing::start_stillgrid(args, log);
 }
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using sg::testing::wait_child;
 
 TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
   // SIGTERM to `rom` while its pulse runs march: it passes the signal on, waits for them to stop
@@ -215,7 +192,7 @@ TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
   // grids), and `rom` did not wait for them. The steady start, alone before the pulse runs, has
   // the threads of both slots, and the route is the one of `rom -j 1` on one thread.
   const std::string ref = path("ref"), out = path("stopped");
-  ASSERT_EQ(wait_exit(start_rom(ref, path("ref.log"))), 0)
+  ASSERT_EQ(wait_child(start_rom(ref, path("ref.log"))), 0)
       << sg::testing::read_text(path("ref.log"));
   EXPECT_EQ(sg::testing::run_summary(ref + "/M0.960/steady").value("threads", 0), 2);
   sg::driver::RomOptions o;
@@ -251,11 +228,11 @@ TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
   }
   ASSERT_TRUE(marching);
   kill(pid, SIGTERM);
-  EXPECT_EQ(wait_exit(pid), 143) << sg::testing::read_text(path("first.log"));
+  EXPECT_EQ(wait_child(pid), 143) << sg::testing::read_text(path("first.log"));
   const auto stopped = sg::testing::run_summary(out + "/M0.960/pulse_mode1");
   EXPECT_EQ(stopped.value("stopped", ""), "SIGTERM") << stopped.dump(1);
 
-  ASSERT_EQ(wait_exit(start_rom(out, path("second.log"))), 0)
+  ASSERT_EQ(wait_child(start_rom(out, path("second.log"))), 0)
       << sg::testing::read_text(path("second.log"));
   const std::string second = sg::testing::read_text(path("second.log"));
   EXPECT_NE(second.find("pulse_mode1 (restarted from its checkpoint)"), std::string::npos)

@@ -13,10 +13,9 @@
 
 namespace sg::testing {
 
-// `stillgrid <args>` with `limit` on `resource` when resource >= 0; the exit code, or minus the
-// signal that ended it (126: the limit could not be set).
-inline int run_stillgrid(const std::vector<std::string>& args, const std::string& log,
-                         int resource = -1, rlim_t limit = 0) {
+// Starts `stillgrid <args>` with `limit` on `resource` when resource >= 0; its pid.
+inline pid_t start_stillgrid(const std::vector<std::string>& args, const std::string& log,
+                             int resource = -1, rlim_t limit = 0) {
   std::vector<std::string> argv_s = {STILLGRID_EXE};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   const pid_t pid = fork();
@@ -35,9 +34,21 @@ inline int run_stillgrid(const std::vector<std::string>& args, const std::string
     execv(argv[0], argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+// The exit code of a child, or minus the signal that ended it.
+inline int wait_child(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+// `stillgrid <args>` as above, to its end: the exit code, or minus the signal that ended it
+// (126: the limit could not be set).
+inline int run_stillgrid(const std::vector<std::string>& args, const std::string& log,
+                         int resource = -1, rlim_t limit = 0) {
+  return wait_child(start_stillgrid(args, log, resource, limit));
 }
 
 inline std::string slurp(const std::string& p) {
