@@ -39,9 +39,9 @@
 // These are the spanwise nodes of every k plane, unless span_relax: then a node at distance d
 // from the chord segment has z = z_wing(k) + (1 − b)(z_far(k) − z_wing(k)), z_far uniform from
 // the root to the outboard far field and b = 1 up to d = ¼ farfield, then ½(1 + cos) to 0 at
-// the far field. Everything within 5 root chords of the wing (the default far field) keeps its
-// nodes bit for bit; the far field loses the tip's thin cells, which are flat there under Δx, Δy
-// of metres (the multigrid mode of refinement 4, docs/performance.md).
+// the far field. Everything within a quarter of the far-field distance (5 root chords by default)
+// keeps its nodes bit for bit; the far field loses the tip's thin cells, which are flat there
+// under Δx, Δy of metres (the multigrid mode of refinement 4, docs/performance.md).
 // Symmetric sections only (the sheet is the chord plane); mirror symmetry y → −y is bit-exact.
 #pragma once
 #include <optional>
