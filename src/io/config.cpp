@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -249,10 +250,56 @@ void read_grid(const toml::table& root, GridConfig& g, const std::string& file) 
         file, g.n_wake, g.ni);
 }
 
-}  // namespace
+std::filesystem::path case_file_of(const std::string& path) {
+  std::filesystem::path p(path);
+  return std::filesystem::is_directory(p) ? p / "case.toml" : p;
+}
 
-CaseConfig parse_case(const std::string& text, const std::string& source,
-                      const std::vector<std::string>& overrides) {
+std::string read_text(const std::filesystem::path& p, const std::string& who) {
+  std::ifstream in(p);
+  if (!in)
+    input_error(
+        "{}cannot open the case file (expected a case directory with case.toml or a .toml "
+        "file)",
+        who);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Lays `over` onto `base`: a section present in both merges key by key, anything else (a value,
+// an array such as [[grid.bc]]) replaces the base's.
+void merge_onto(toml::table& base, const toml::table& over) {
+  for (const auto& [k, v] : over) {
+    toml::table* b = base[k].as_table();
+    if (b && v.is_table())
+      merge_onto(*b, *v.as_table());
+    else
+      base.insert_or_assign(k, v);
+  }
+}
+
+// The file paths of a base case are relative to its own folder: made absolute before the derived
+// case (in another folder) resolves them. "@data/..." and the built-in "plate" stay as they are.
+void anchor_paths(toml::table& root, const std::filesystem::path& folder) {
+  const std::pair<const char*, const char*> keys[] = {{"grid", "file"},
+                                                      {"aeroelastic", "modes"},
+                                                      {"aeroelastic", "nodes"},
+                                                      {"aeroelastic", "conditions"}};
+  for (const auto& [section, key] : keys) {
+    toml::table* t = root[section].as_table();
+    toml::value<std::string>* v = t ? (*t)[key].as_string() : nullptr;
+    if (!v || v->get().empty() || v->get().starts_with('@') || v->get() == "plate" ||
+        std::filesystem::path(v->get()).is_absolute())
+      continue;
+    v->get() = std::filesystem::absolute(folder / v->get()).lexically_normal().string();
+  }
+}
+
+// The case file's table, its `base` (another case, a folder or .toml relative to this file)
+// read first and this file's keys laid over it; `chain` holds the files above, for cycles.
+toml::table case_table(const std::string& text, const std::string& source,
+                       std::vector<std::string>& chain) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -260,6 +307,37 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     const auto& b = e.source().begin;
     input_error("{}:{}:{}: malformed TOML: {}", source, b.line, b.column, e.description());
   }
+  const toml::node* b = root.get("base");
+  if (!b) return root;
+  const std::optional<std::string> rel = b->value<std::string>();
+  if (!rel || rel->empty())
+    input_error(
+        "{}: base must be the path of another case (a folder with case.toml or a .toml "
+        "file, relative to this file)",
+        source);
+  const std::filesystem::path file = case_file_of(
+      (std::filesystem::path(source).parent_path() / *rel).lexically_normal().string());
+  const std::string who = fmt::format("{}: base = \"{}\": {}: ", source, *rel, file.string());
+  std::error_code ec;
+  const std::string id = std::filesystem::weakly_canonical(file, ec).string();
+  chain.push_back(std::filesystem::weakly_canonical(source, ec).string());
+  if (std::find(chain.begin(), chain.end(), id) != chain.end())
+    input_error(
+        "{}the cases' bases form a loop (expected a chain that ends in a case without base)", who);
+  toml::table merged = case_table(read_text(file, who), file.string(), chain);
+  merged.erase("name");
+  anchor_paths(merged, file.parent_path());
+  root.erase("base");
+  merge_onto(merged, root);
+  return merged;
+}
+
+}  // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& source,
+                      const std::vector<std::string>& overrides) {
+  std::vector<std::string> chain;
+  toml::table root = case_table(text, source, chain);
   for (const auto& ov : overrides) apply_override(root, ov, source);
 
   CaseConfig c;
@@ -275,8 +353,8 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
     for (const auto& [k, v] : root)
       if (std::string(k.str()) != "name" && !v.is_table() && !is_section(std::string(k.str())))
         input_error(
-            "{}: unknown top-level key '{}' (expected name or the sections grid, flow, "
-            "numerics, solver, multigrid, reference, output, time, motion, wall)",
+            "{}: unknown top-level key '{}' (expected name, base or the sections grid, flow, "
+            "numerics, solver, multigrid, reference, output, time, motion, wall, aeroelastic)",
             source, k.str());
     s.finish();
   }
@@ -468,17 +546,8 @@ CaseConfig parse_case(const std::string& text, const std::string& source,
 
 CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
-  fs::path p(path);
-  if (fs::is_directory(p)) p /= "case.toml";
-  std::ifstream in(p);
-  if (!in)
-    input_error(
-        "{}: cannot open the case file (expected a case directory with case.toml "
-        "or a .toml file)",
-        p.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  CaseConfig c = parse_case(ss.str(), p.string(), overrides);
+  const fs::path p = case_file_of(path);
+  CaseConfig c = parse_case(read_text(p, p.string() + ": "), p.string(), overrides);
   if (c.name.empty()) c.name = p.parent_path().filename().string();
   // Grid files are relative to the case file.
   if (!c.grid.file.empty() && fs::path(c.grid.file).is_relative())

@@ -70,7 +70,8 @@ TEST(Config, UnknownKeyInEachSectionNamesSectionAndKey) {
        "type = \"wall\"\nkind = 1\n",
        "unknown key 'grid.bc[1].kind' (known keys in [grid.bc[1]]: "},
       {"[fluid]\nmach = 0.8\n", "unknown section [fluid] (known top-level names: "},
-      {"nmae = \"x\"\n", "unknown top-level key 'nmae' (expected name or the sections grid, "},
+      {"nmae = \"x\"\n",
+       "unknown top-level key 'nmae' (expected name, base or the sections grid, "},
   };
   for (const auto& [text, expected] : cases) {
     const std::string msg = parse_error(text);
@@ -276,6 +277,55 @@ TEST_F(CaseFiles, NameAndGridPathFollowTheCaseFile) {
   EXPECT_TRUE(contains(msg, (dir_ / "wing" / "case.toml").string() + ": flow.mach = -1 is out of "
                                                                      "range"))
       << msg;
+}
+
+TEST_F(CaseFiles, ACaseStartsFromItsBaseAndOverridesIt) {
+  fs::create_directories(dir_ / "coarse");
+  fs::create_directories(dir_ / "fine");
+  std::ofstream(dir_ / "coarse" / "case.toml")
+      << "name = \"coarse\"\n[grid]\ntype = \"plot3d\"\nfile = \"g.x\"\n"
+         "[flow]\nmach = 0.7\nalpha_deg = 1.5\n[solver]\ncfl = 4.0\n";
+  std::ofstream(dir_ / "fine" / "case.toml")
+      << "base = \"../coarse\"\n[flow]\nmach = 0.8\n[solver]\nmax_cycles = 77\n";
+  const CaseConfig c = load_case((dir_ / "fine").string(), {"solver.cfl=3.0"});
+  EXPECT_EQ(c.name, "fine");  // the base's name is its own
+  EXPECT_DOUBLE_EQ(c.flow.mach, 0.8);
+  EXPECT_DOUBLE_EQ(c.flow.alpha_deg, 1.5);
+  EXPECT_DOUBLE_EQ(c.rk.cfl, 3.0);  // --set over both files
+  EXPECT_EQ(c.steady.max_cycles, 77);
+  // The base's grid file stays where the base put it, not beside the derived case.
+  EXPECT_EQ(fs::path(c.grid.file), fs::absolute(dir_ / "coarse" / "g.x").lexically_normal());
+
+  // A missing base, a base that is not a path and a loop name the file and the key.
+  const std::string fine = (dir_ / "fine" / "case.toml").string();
+  std::ofstream(dir_ / "fine" / "case.toml") << "base = \"../none\"\n";
+  std::string msg = error_of([&] { load_case((dir_ / "fine").string()); });
+  EXPECT_TRUE(msg.starts_with(fine + ": base = \"../none\": ")) << msg;
+  EXPECT_TRUE(contains(msg, "cannot open the case file")) << msg;
+  std::ofstream(dir_ / "fine" / "case.toml") << "base = 3\n";
+  msg = error_of([&] { load_case((dir_ / "fine").string()); });
+  EXPECT_TRUE(msg.starts_with(fine + ": base must be the path of another case")) << msg;
+  std::ofstream(dir_ / "fine" / "case.toml") << "base = \"../coarse\"\n";
+  std::ofstream(dir_ / "coarse" / "case.toml") << "base = \"../fine/case.toml\"\n";
+  msg = error_of([&] { load_case((dir_ / "fine").string()); });
+  EXPECT_TRUE(contains(msg, "the cases' bases form a loop")) << msg;
+  EXPECT_TRUE(one_line(msg));
+}
+
+TEST(Config, TheFineAgardCaseIsTheDefaultOnRefinementFour) {
+  // cases/agard445_fine names only what differs; every other key is the default case's.
+  const std::string dir = std::string(STILLGRID_SOURCE_DIR) + "/cases/";
+  const CaseConfig fine = load_case(dir + "agard445_fine");
+  const CaseConfig ref = load_case(
+      dir + "agard445", {"grid.refinement=4", "grid.span_relax=true", "solver.max_cycles=1200"});
+  EXPECT_EQ(fine.name, "agard445_fine");
+  for (const auto& [key, value] : ref.resolved)
+    if (key != "name") {
+      EXPECT_EQ(fine.resolved.at(key), value) << key;
+    }
+  EXPECT_EQ(fine.resolved.size(), ref.resolved.size());
+  EXPECT_EQ(fine.aeroelastic.modes, ref.aeroelastic.modes);
+  EXPECT_EQ(fine.grid.refinement, 4);
 }
 
 TEST(Config, AeroelasticSection) {
