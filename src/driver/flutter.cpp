@@ -474,6 +474,12 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
+bool stopped_with_checkpoint(const std::string& dir) {
+  const nlohmann::json s = read_json(dir + "/summary.json");
+  return s.is_object() && s.contains("stopped") && s["stopped"].is_string() &&
+         s["stopped"] != "diverged" && std::filesystem::exists(dir + "/checkpoint.bin");
+}
+
 namespace {
 
 std::string slurp(const std::string& path) {
@@ -483,20 +489,21 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// What a finished run must share with the present sweep to be reused: the case file's text, the
-// overrides and the executable (size and modification time: a rebuilt solver may compute
-// something else). A V_f match alone reused runs of an older grid generator.
+// What a finished run must share with the present sweep to be reused: the case's settings (its
+// base's included), the overrides and the executable (size and modification time: a rebuilt
+// solver may compute something else). A V_f match alone reused runs of an older grid generator.
 std::string run_identity(const FlutterOptions& o, const std::string& exe) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path file = o.case_path;
-  if (fs::is_directory(file, ec)) file /= "case.toml";
+  std::string settings;
+  for (const auto& [key, value] : load_case(o.case_path, o.overrides).resolved)
+    settings += key + " = " + value + "\n";
   const fs::path bin = fs::canonical(exe, ec);
   const auto size = ec ? 0 : fs::file_size(bin, ec);
   const auto stamp = ec ? 0 : fs::last_write_time(bin, ec).time_since_epoch().count();
   std::string sets;
   for (const auto& s : o.overrides) sets += s + "\n";
-  return fmt::format("{:016x} {:016x} {} {}", std::hash<std::string>{}(slurp(file.string())),
+  return fmt::format("{:016x} {:016x} {} {}", std::hash<std::string>{}(settings),
                      std::hash<std::string>{}(sets), size, stamp);
 }
 
@@ -743,8 +750,7 @@ std::vector<FlutterRun> run_batch(SweepContext& ctx, const std::vector<double>& 
     need_steady =
         !(same && s.is_object() && s.value("steady_only", false) && !s.contains("stopped"));
     // One stopped by a signal goes on from its checkpoint, as the runs do.
-    steady_restart = same && s.is_object() && s.value("stopped", "diverged") != "diverged" &&
-                     fs::exists(steady_dir + "/checkpoint.bin");
+    steady_restart = same && stopped_with_checkpoint(steady_dir);
   }
   std::vector<Child> running;
   std::size_t next = 0;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -156,10 +157,8 @@ int run_rom(const RomOptions& o) {
   // checkpoint, so a stopped route loses only the work since each run's last checkpoint.
   auto stopped_before = [&](const PulseJob& p) {
     const nlohmann::json rec = read_json(p.dir + "/rom_run.json");
-    const nlohmann::json s = read_json(p.dir + "/summary.json");
-    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key && s.is_object() &&
-           s.value("stopped", "diverged") != "diverged" &&
-           std::filesystem::exists(p.dir + "/checkpoint.bin");
+    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key &&
+           stopped_with_checkpoint(p.dir);
   };
   std::vector<PulseJob> pulses;
   for (double mach : machs) {
@@ -188,17 +187,18 @@ int run_rom(const RomOptions& o) {
   const int steady_threads =
       par::threads() *
       std::max(1, jobs / std::max(1, int(std::min<std::size_t>(steady_jobs, jobs))));
-  // With a launcher each pulse run is `<launcher> stillgrid run ...` (mpirun -np 4: distributed),
-  // the executable by its real path.
-  std::vector<std::string> launch;
-  if (!o.launcher.empty()) {
-    launch = launcher_words(o.launcher);
-    std::error_code ec;
-    launch.push_back(
-        std::filesystem::canonical(o.executable.empty() ? "/proc/self/exe" : o.executable, ec)
-            .string());
-    launch.insert(launch.end(), {"run", o.case_path});  // its progress to stdout.log
-  }
+  // A pulse run in a process of its own is `stillgrid run ...` (the solver's state is per
+  // process), or `<launcher> stillgrid run ...` (mpirun -np 4: distributed), which needs the
+  // executable by its real path. Without a launcher the child execs /proc/self/exe, the very
+  // program running now even if the file has been rebuilt since, under its real name.
+  const std::string self = o.executable.empty() ? "/proc/self/exe" : o.executable;
+  std::error_code canon_ec;
+  std::vector<std::string> launch =
+      o.launcher.empty() ? std::vector<std::string>{} : launcher_words(o.launcher);
+  const std::string program = launch.empty() ? self : launch.front();
+  const bool in_process = jobs == 1 && o.launcher.empty();
+  launch.push_back(std::filesystem::canonical(self, canon_ec).string());
+  launch.insert(launch.end(), {"run", o.case_path});  // its progress to stdout.log
   std::size_t next = 0;
   std::vector<std::pair<pid_t, std::size_t>> running;  // child, index into todo
   auto start = [&](std::size_t k) {
@@ -228,52 +228,41 @@ int run_rom(const RomOptions& o) {
       std::filesystem::remove(p.dir + "/summary.json", ec);
       write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");
     }
-    if (jobs == 1 && launch.empty()) return run_case(ro);
-    // A child process of this one runs it (the solver's state is per process), or execs the
-    // launcher, its output to the run's stdout.log and stderr.log.
+    if (in_process) return run_case(ro);
     std::vector<std::string> args = launch;
-    if (!args.empty()) {
-      args.insert(args.end(), {p.restart ? "--restart" : "--output", p.dir});
-      for (const auto& s : ro.overrides) args.insert(args.end(), {"--set", s});
-      if (ro.steady_only) args.push_back("--steady-only");
-      if (!ro.steady_start.empty()) args.insert(args.end(), {"--steady-start", ro.steady_start});
-    }
+    args.insert(args.end(), {p.restart ? "--restart" : "--output", p.dir});
+    for (const auto& s : ro.overrides) args.insert(args.end(), {"--set", s});
+    if (ro.steady_only) args.push_back("--steady-only");
+    if (!ro.steady_start.empty()) args.insert(args.end(), {"--steady-start", ro.steady_start});
     std::vector<char*> av;
     for (auto& a : args) av.push_back(a.data());
     av.push_back(nullptr);
     const std::string out_log = p.dir + "/stdout.log", err_log = p.dir + "/stderr.log";
+    // The environment, a steady start's threads in it (built here: after fork only
+    // async-signal-safe calls).
+    std::vector<std::string> env;
+    for (char** e = environ; *e; ++e)
+      if (p.mode != 0 || !std::string_view(*e).starts_with("OMP_NUM_THREADS=")) env.push_back(*e);
+    if (p.mode == 0) env.push_back(fmt::format("OMP_NUM_THREADS={}", steady_threads));
+    std::vector<char*> ev;
+    for (auto& e : env) ev.push_back(e.data());
+    ev.push_back(nullptr);
     const pid_t pid = fork();
     if (pid < 0) input_error("rom: cannot start a pulse run: {}", std::strerror(errno));
-    // In a process group of its own, so that a Ctrl-C on the terminal reaches only `rom`, which
-    // passes it on once; and it does not outlive `rom`.
     if (pid == 0) {
+      // In a process group of its own, so that a Ctrl-C on the terminal reaches only `rom`,
+      // which passes it on once; and it does not outlive `rom`.
       setpgid(0, 0);
       prctl(PR_SET_PDEATHSIG, SIGTERM);
-    }
-    if (pid == 0 && p.mode == 0) {
-      par::set_threads(steady_threads);
-      setenv("OMP_NUM_THREADS", std::to_string(steady_threads).c_str(), 1);  // a launcher's
-    }
-    if (pid == 0 && !args.empty()) {
       const int mode = O_WRONLY | O_CREAT | (p.restart ? O_APPEND : O_TRUNC);
       const int out = ::open(out_log.c_str(), mode, 0644);
       const int err = ::open(err_log.c_str(), mode, 0644);
       if (out >= 0) dup2(out, 1);
       if (err >= 0) dup2(err, 2);
-      execv(av[0], av.data());
-      const char msg[] = "stillgrid: error: rom: cannot execute the launcher\n";
+      execve(program.c_str(), av.data(), ev.data());
+      const char msg[] = "stillgrid: error: rom: cannot execute the pulse run\n";
       [[maybe_unused]] auto w = write(2, msg, sizeof(msg) - 1);
       _exit(127);
-    }
-    if (pid == 0) {
-      int code = 1;
-      try {
-        code = run_case(ro);
-      } catch (const std::exception& e) {
-        fmt::print(stderr, "stillgrid: error: {}\n", e.what());
-      }
-      std::fflush(nullptr);
-      _exit(code);
     }
     setpgid(pid, pid);  // also here, against the race with a first kill()
     running.emplace_back(pid, k);
@@ -298,7 +287,7 @@ int run_rom(const RomOptions& o) {
     if (code != 0 && !(p.mode == 0 && code == 2))
       input_error("{}: the {} ended with exit code {} (see its summary.json{})", p.dir,
                   p.mode > 0 ? "pulse run" : "steady start", code,
-                  launch.empty() ? "" : " and stderr.log");
+                  in_process ? "" : " and stderr.log");
     if (p.mode > 0) {
       run_seconds += seconds;
       ++runs_done;

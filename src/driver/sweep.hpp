@@ -70,6 +70,9 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
 SearchOptions search_options(const FlutterOptions& o);
 // A JSON file, null if absent or unreadable.
 nlohmann::json read_json(const std::string& path);
+// The run in `dir` was stopped by a signal and goes on from its checkpoint: summary.json says
+// stopped (not diverged) and checkpoint.bin is there.
+bool stopped_with_checkpoint(const std::string& dir);
 // The name of a case for output directories: cases/agard445 and cases/agard445/case.toml give
 // "agard445".
 std::string case_stem(const std::string& case_path);

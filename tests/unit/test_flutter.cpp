@@ -287,7 +287,7 @@ std::string slurp(const std::string& p) {
 // ζ = 0.27 − V_f, ω/ω_α = 2 V_f; V_f ≥ 0.3 diverges; V_f = 0.2 has bad input; V_f = 0.21 writes
 // no damping; the directory of --steady-start goes to `steady_start`. With --steady-only: a
 // steady start, at once (FAKE_HOLD_STEADY: after writing `held`, at a signal;
-// FAKE_STEADY_DIVERGES: exit 3). FAKE_HOLD: after
+// FAKE_STEADY_DIVERGES: exit 3; FAKE_STEADY_BAD: bad input, exit 1). FAKE_HOLD: after
 // step 2 the run writes `held` and waits for a signal (SIGINT / SIGTERM then stop it as the real
 // run does).
 const char* kFakeRun = R"SH(#!/bin/sh
@@ -315,6 +315,10 @@ stop() {
 trap 'stop SIGINT 130' INT
 trap 'stop SIGTERM 143' TERM
 if [ "$steady" = 1 ]; then
+  if [ -n "$FAKE_STEADY_BAD" ]; then
+    echo "stillgrid: error: case.toml: the steady start's input is bad" >&2
+    exit 1
+  fi
   if [ -n "$FAKE_STEADY_DIVERGES" ]; then
     echo '{"converged": false, "stopped": "diverged"}' > "$out/summary.json"
     echo "stillgrid: solution diverged: block 1 cell (1, 2, 0)" >&2
@@ -547,23 +551,32 @@ TEST_F(FlutterSweep, ADivergedSteadyStartLeavesEachRunToComputeItsOwn) {
   EXPECT_NEAR(summary()["flutter_vf"].get<double>(), 0.27, 1e-9);
 }
 
+TEST_F(FlutterSweep, ASteadyStartWithBadInputAbortsTheSweepWithItsErrorLine) {
+  const std::string log = path("l");
+  setenv("FAKE_STEADY_BAD", "1", 1);
+  const int code = sweep({"--vf", "0.25"}, log);
+  unsetenv("FAKE_STEADY_BAD");
+  EXPECT_EQ(code, 1);
+  const std::string e = err(log);
+  EXPECT_EQ(e, "stillgrid: error: the steady start (" + path("sweep") +
+                   "/steady) ended with exit code 1: case.toml: the steady start's input is bad\n");
+  EXPECT_FALSE(fs::exists(path("sweep/vf_0.2500/stderr.log")));  // not started after it
+}
+
 // ---- the real executable -----------------------------------------------------------------------
 
-TEST_F(FlutterSweep, RealRunWithAnUnknownKeyAbortsWithTheChildsErrorLine) {
+TEST_F(FlutterSweep, AnUnknownKeyAbortsTheSweepBeforeAnyRun) {
   const std::string log = path("e");
   EXPECT_EQ(sweep({"--vf", "0.25", "-o", path("real"), "--set", "flow.no_such_key=1"}, log, false),
             1);
   const std::string e = err(log);
   std::printf("%s", e.c_str());
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
-  // The sweep's steady start is the first run to read the case.
-  const std::string child = slurp(path("real/steady/stderr.log"));
-  const std::string key = "stillgrid: error: ";
-  ASSERT_TRUE(child.starts_with(key)) << child;
-  EXPECT_NE(child.find("flow.no_such_key"), std::string::npos) << child;
-  EXPECT_EQ(e, key + "the steady start (" + path("real") +
-                   "/steady) ended with exit code 1: " + child.substr(key.size()));
-  EXPECT_FALSE(fs::exists(path("real/vf_0.2500/stderr.log")));  // not started after it
+  // The sweep reads the case (its settings are the runs' identity) before it starts any run.
+  EXPECT_TRUE(e.starts_with("stillgrid: error: ")) << e;
+  EXPECT_NE(e.find("unknown key 'flow.no_such_key'"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(path("real/steady/stderr.log")));
+  EXPECT_FALSE(fs::exists(path("real/vf_0.2500/stderr.log")));
 }
 
 TEST_F(FlutterSweep, BadVfListIsOneLineNamingVf) {
