@@ -474,6 +474,14 @@ nlohmann::json read_json(const std::string& path) {
   }
 }
 
+std::string case_settings_id(const std::string& case_path,
+                             const std::vector<std::string>& overrides) {
+  std::string settings;
+  for (const auto& [key, value] : load_case(case_path, overrides).resolved)
+    settings += key + " = " + value + "\n";
+  return fmt::format("{:016x}", std::hash<std::string>{}(settings));
+}
+
 bool stopped_with_checkpoint(const std::string& dir) {
   const nlohmann::json s = read_json(dir + "/summary.json");
   return s.is_object() && s.contains("stopped") && s["stopped"].is_string() &&
@@ -495,15 +503,12 @@ std::string slurp(const std::string& path) {
 std::string run_identity(const FlutterOptions& o, const std::string& exe) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  std::string settings;
-  for (const auto& [key, value] : load_case(o.case_path, o.overrides).resolved)
-    settings += key + " = " + value + "\n";
   const fs::path bin = fs::canonical(exe, ec);
   const auto size = ec ? 0 : fs::file_size(bin, ec);
   const auto stamp = ec ? 0 : fs::last_write_time(bin, ec).time_since_epoch().count();
   std::string sets;
   for (const auto& s : o.overrides) sets += s + "\n";
-  return fmt::format("{:016x} {:016x} {} {}", std::hash<std::string>{}(settings),
+  return fmt::format("{} {:016x} {} {}", case_settings_id(o.case_path, o.overrides),
                      std::hash<std::string>{}(sets), size, stamp);
 }
 

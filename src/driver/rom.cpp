@@ -129,6 +129,7 @@ int run_rom(const RomOptions& o) {
     double mach = 0;
     int mode = 0;  // 0: the steady start
     std::string dir, key, start;
+    std::string settings;  // case_settings_id of the run
     std::vector<std::string> sets;
     bool restart = false;  // stopped by a signal before: goes on from its checkpoint
   };
@@ -145,20 +146,26 @@ int run_rom(const RomOptions& o) {
     for (const auto& s : p.sets) p.key += s + "\n";
     // Without grid.sub_blocks the rank count cuts the grid, which changes the bits.
     if (!o.launcher.empty()) p.key += "launcher " + o.launcher + "\n";
+    p.settings = case_settings_id(o.case_path, p.sets);
     return p;
   };
-  auto done_before = [&](const PulseJob& p) {
+  // A run's record (rom_run.json): its overrides and the case's resolved settings, so that an
+  // edited case file (or its base) runs it again. Records of older builds hold the overrides
+  // only and are taken at their word.
+  auto same_run = [&](const PulseJob& p) {
     const nlohmann::json rec = read_json(p.dir + "/rom_run.json");
+    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key &&
+           rec.value("settings", p.settings) == p.settings;
+  };
+  auto done_before = [&](const PulseJob& p) {
     const nlohmann::json s = read_json(p.dir + "/summary.json");
-    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key && s.is_object() &&
-           s.contains(p.mode > 0 ? "aeroelastic" : "steady_only") && !s.contains("stopped");
+    return same_run(p) && s.is_object() && s.contains(p.mode > 0 ? "aeroelastic" : "steady_only") &&
+           !s.contains("stopped");
   };
   // A run stopped by a signal (its record is written when it starts) goes on from its
   // checkpoint, so a stopped route loses only the work since each run's last checkpoint.
   auto stopped_before = [&](const PulseJob& p) {
-    const nlohmann::json rec = read_json(p.dir + "/rom_run.json");
-    return !o.rerun && rec.is_object() && rec.value("sets", "") == p.key &&
-           stopped_with_checkpoint(p.dir);
+    return same_run(p) && stopped_with_checkpoint(p.dir);
   };
   std::vector<PulseJob> pulses;
   for (double mach : machs) {
@@ -226,7 +233,8 @@ int run_rom(const RomOptions& o) {
       prepare_output_dir(p.dir);
       std::error_code ec;
       std::filesystem::remove(p.dir + "/summary.json", ec);
-      write_file_atomic(p.dir + "/rom_run.json", nlohmann::json{{"sets", p.key}}.dump() + "\n");
+      write_file_atomic(p.dir + "/rom_run.json",
+                        nlohmann::json{{"sets", p.key}, {"settings", p.settings}}.dump() + "\n");
     }
     if (in_process) return run_case(ro);
     std::vector<std::string> args = launch;

@@ -70,6 +70,10 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
 SearchOptions search_options(const FlutterOptions& o);
 // A JSON file, null if absent or unreadable.
 nlohmann::json read_json(const std::string& path);
+// A hash of every resolved setting of the case with these overrides (a base case's included):
+// what a reused run must share with the present one besides its command line.
+std::string case_settings_id(const std::string& case_path,
+                             const std::vector<std::string>& overrides);
 // The run in `dir` was stopped by a signal and goes on from its checkpoint: summary.json says
 // stopped (not diverged) and checkpoint.bin is there.
 bool stopped_with_checkpoint(const std::string& dir);

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -183,6 +184,37 @@ pid_t start_rom(const std::string& out, const std::string& log) {
 }
 
 using sg::testing::wait_child;
+
+TEST_F(RomPulseRun, AnEditedCaseFileRunsTheRouteAgainAndACommentDoesNot) {
+  // The runs' records hold the case's resolved settings, not only the overrides.
+  namespace fs = std::filesystem;
+  fs::create_directories(path("case"));
+  const std::string text = sg::testing::read_text(STILLGRID_SOURCE_DIR "/cases/agard445/case.toml");
+  std::ofstream(path("case/case.toml")) << text;
+  sg::driver::RomOptions o;
+  o.case_path = path("case");
+  o.machs = "0.96";
+  o.duration = 0.02;  // 12 steps: the fit's least
+  o.vf_range = {0.2, 0.8};
+  o.output = path("route");
+  o.overrides = kCoarse;
+  o.overrides.insert(o.overrides.end(), {"solver.max_cycles=3", "aeroelastic.n_modes=2"});
+  const std::string run = path("route/M0.960/pulse_mode2/summary.json");
+  sg::driver::run_rom(o);  // the 3-cycle steady start: a warning, not an error
+  const auto first = fs::last_write_time(run);
+  std::ofstream(path("case/case.toml"), std::ios::app) << "# a comment changes no setting\n";
+  sg::driver::run_rom(o);
+  EXPECT_EQ(fs::last_write_time(run), first);  // reused
+  const std::size_t at = text.find("alpha_deg = 0.0");
+  ASSERT_NE(at, std::string::npos);
+  std::string edited = text;
+  edited.replace(at, 15, "alpha_deg = 0.5");
+  std::ofstream(path("case/case.toml")) << edited;
+  sg::driver::run_rom(o);
+  EXPECT_NE(fs::last_write_time(run), first);  // run again
+  EXPECT_NEAR(sg::testing::run_summary(path("route/M0.960/steady")).value("alpha_deg", 0.0), 0.5,
+              1e-12);
+}
 
 TEST_F(RomPulseRun, AStoppedRouteGoesOnFromItsRunsCheckpoints) {
   // SIGTERM to `rom` while its pulse runs march: it passes the signal on, waits for them to stop
